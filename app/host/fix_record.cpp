@@ -1,0 +1,28 @@
+#include "host/fix_record.hpp"
+
+namespace dss::host {
+
+nlohmann::ordered_json to_json(const FixRecord& f) {
+  nlohmann::ordered_json j;
+  if (f.t) j["t"] = *f.t;
+  if (!f.valid) {
+    j["valid"] = false;
+    j["error"] = f.error;
+    return j;
+  }
+  j["lat_deg"] = f.lat_deg;
+  j["lon_deg"] = f.lon_deg;
+  if (f.heading_deg) j["heading_deg"] = *f.heading_deg;
+  j["sigma_geo_m"] = f.sigma_geo_m;
+  j["cov_north_east_m2"] = {{f.cov_north_east_m2[0][0], f.cov_north_east_m2[0][1]},
+                            {f.cov_north_east_m2[1][0], f.cov_north_east_m2[1][1]}};
+  j["n_stars"] = f.n_stars;
+  j["n_frames"] = f.n_frames;
+  j["rms_residual_arcsec"] = f.rms_residual_arcsec;
+  j["valid"] = true;
+  return j;
+}
+
+std::string to_json_line(const FixRecord& f) { return to_json(f).dump(); }
+
+}  // namespace dss::host

@@ -1,0 +1,29 @@
+#pragma once
+// One fix as the host tools write it (DESIGN.md §4, "Fix output"): JSON Lines, one object a line.
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace dss::host {
+
+struct FixRecord {
+  std::optional<std::string> t;  // ISO 8601 UTC with Z; absent when unknown
+  bool valid = false;
+  std::string error;             // set when !valid
+  double lat_deg = 0.0;
+  double lon_deg = 0.0;
+  std::optional<double> heading_deg;
+  double sigma_geo_m = 0.0;
+  double cov_north_east_m2[2][2] = {{0, 0}, {0, 0}};
+  int n_stars = 0;
+  int n_frames = 0;
+  double rms_residual_arcsec = 0.0;
+};
+
+nlohmann::ordered_json to_json(const FixRecord& fix);
+
+// One line of JSON, no trailing newline.
+std::string to_json_line(const FixRecord& fix);
+
+}  // namespace dss::host

@@ -1,0 +1,46 @@
+// `dss`: the host tools of the digital star sextant, one subcommand each.
+#include <cstdio>
+#include <cstring>
+
+#include "tools/subcommands.hpp"
+
+namespace {
+
+struct Subcommand {
+  const char* name;
+  const char* summary;
+  int (*run)(int, char**);
+};
+
+constexpr Subcommand kSubcommands[] = {
+    {"demo", "solve simulated frames at a random site and compare with the truth",
+     dss::tools::run_demo},
+};
+
+void usage(std::FILE* out) {
+  std::fprintf(out,
+               "dss - digital star sextant host tools\n\n"
+               "usage: dss <command> [options]   (dss <command> --help for its options)\n\n"
+               "commands:\n");
+  for (const Subcommand& c : kSubcommands) std::fprintf(out, "  %-20s %s\n", c.name, c.summary);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    usage(stderr);
+    return 2;
+  }
+  if (!std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") ||
+      !std::strcmp(argv[1], "help")) {
+    usage(stdout);
+    return 0;
+  }
+  for (const Subcommand& c : kSubcommands) {
+    if (!std::strcmp(argv[1], c.name)) return c.run(argc - 1, argv + 1);
+  }
+  std::fprintf(stderr, "dss: unknown command '%s'\n\n", argv[1]);
+  usage(stderr);
+  return 2;
+}

@@ -1,0 +1,8 @@
+#pragma once
+// The `dss` host tool is one binary with subcommands; each lives in its own cmd_*.cpp and is
+// listed once in dss_main.cpp. A subcommand gets argv with its own name as argv[0].
+namespace dss::tools {
+
+int run_demo(int argc, char** argv);
+
+}  // namespace dss::tools

@@ -1,0 +1,1 @@
+# Sensor drivers, written only against hal/ interfaces.

@@ -1,0 +1,35 @@
+#include "core/checked_inverse.hpp"
+
+#include <cmath>
+
+namespace dss {
+
+namespace {
+double norm1(const Mat3& m) { return m.cwiseAbs().colwise().sum().maxCoeff(); }
+}  // namespace
+
+Status checked_inverse_3x3(const Mat3& a, double max_condition, Mat3& inverse, double& condition) {
+  if (!a.allFinite()) return Status::kInvalidInput;
+  Mat3 adj;
+  adj(0, 0) = a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1);
+  adj(0, 1) = a(0, 2) * a(2, 1) - a(0, 1) * a(2, 2);
+  adj(0, 2) = a(0, 1) * a(1, 2) - a(0, 2) * a(1, 1);
+  adj(1, 0) = a(1, 2) * a(2, 0) - a(1, 0) * a(2, 2);
+  adj(1, 1) = a(0, 0) * a(2, 2) - a(0, 2) * a(2, 0);
+  adj(1, 2) = a(0, 2) * a(1, 0) - a(0, 0) * a(1, 2);
+  adj(2, 0) = a(1, 0) * a(2, 1) - a(1, 1) * a(2, 0);
+  adj(2, 1) = a(0, 1) * a(2, 0) - a(0, 0) * a(2, 1);
+  adj(2, 2) = a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0);
+  const double det = a(0, 0) * adj(0, 0) + a(0, 1) * adj(1, 0) + a(0, 2) * adj(2, 0);
+  const double norm_a = norm1(a);
+  // Compare against the scale of the matrix so the test is unit free.
+  if (!(std::fabs(det) > 0.0) || !(norm_a > 0.0)) return Status::kIllConditioned;
+  const Mat3 inv = adj / det;
+  const double cond = norm_a * norm1(inv);
+  if (!std::isfinite(cond) || !(cond <= max_condition)) return Status::kIllConditioned;
+  inverse = inv;
+  condition = cond;
+  return Status::kOk;
+}
+
+}  // namespace dss

@@ -1,0 +1,47 @@
+#pragma once
+// Elevation-only solve for the gravity vector in the planet frame (paper §2.4):
+//   unconstrained (L = 0, eq. 25): g* = (S_F^T S_F)^-1 S_F^T gamma~, with a checked 3x3 inverse;
+//   unit-norm (eq. 17-22): the exact global minimum of |S_F g - gamma~|^2 on |g| = 1, from the
+//   eigen-decomposition of S_F^T S_F and the secular equation (the paper's iteration on L could
+//   stall in local minima; this cannot).
+#include "core/star_batch.hpp"
+#include "core/status.hpp"
+#include "core/types.hpp"
+
+namespace dss {
+
+struct SolveOptions {
+  // Largest 1-norm condition number of S_F^T S_F accepted. A 15 deg field gives ~1e3-1e4;
+  // coplanar stars give infinity. Beyond it the solve fails with kIllConditioned.
+  double max_condition = 1e10;
+};
+
+struct GravitySolution {
+  Vec3 g_f = Vec3::Zero();         // the solution, normalised to unit length
+  Vec3 g_f_raw = Vec3::Zero();     // as solved (S+ gamma, or the constrained g, already unit)
+  Mat3 normal_inverse = Mat3::Zero();  // (S_F^T S_F)^-1: reused by the covariance
+  double condition = 0.0;          // 1-norm condition number of S_F^T S_F
+  double lagrange = 0.0;           // L of eq. 17 (0 for the unconstrained solve)
+  double cost = 0.0;               // |S_F g - gamma~|^2 at g_f_raw
+  int n_stars = 0;
+};
+
+// eq. 25. On failure `out` is left untouched.
+Status solve_gravity(const StarBatch& batch, const SolveOptions& options, GravitySolution& out);
+
+// eq. 17-22 solved exactly. On failure `out` is left untouched.
+Status solve_gravity_unit_norm(const StarBatch& batch, const SolveOptions& options,
+                               GravitySolution& out);
+
+// Cost |S_F g - gamma~|^2 for any g (for tests and diagnostics).
+double elevation_cost(const StarBatch& batch, const Vec3& g_f);
+
+// Elevation residual of star i (eq. 14) for gravity g_f.
+inline double elevation_residual(const StarBatch& batch, int i, const Vec3& g_f) {
+  return batch.gamma(i) - batch.star_f.row(i).dot(g_f.transpose());
+}
+
+// RMS of the residuals as angles, delta_eps_i = -e_i / cos(eps_i) (DESIGN.md §3), in radians.
+double rms_residual_rad(const StarBatch& batch, const Vec3& g_f);
+
+}  // namespace dss
