@@ -16,9 +16,9 @@
 //   id = ((((Z / 100) * 36000 + R) * 100 + Z % 100) * 4 + k),
 // k = 0..3 numbering the stars of one cell from the brightest. So ids sort by 1° declination
 // band, then by RA, which makes the id-sorted table its own spatial index; `decode_id` inverts it.
-#include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include "core/types.hpp"
 
@@ -81,8 +81,8 @@ struct IdentifyOptions {
 struct IdentifyResult {
   IdentifyStatus status = IdentifyStatus::kNoMatch;
   CatalogEntry entry{};                 // the match (kMatched) or the nearest acceptable star
-  double separation_rad = NAN;          // distance to entry
-  double next_separation_rad = NAN;     // distance to the runner-up acceptable star, if any
+  double separation_rad = std::numeric_limits<double>::quiet_NaN();       // distance to entry
+  double next_separation_rad = std::numeric_limits<double>::quiet_NaN();  // runner-up, if any
 };
 
 // Nearest catalog star to the (not necessarily unit) inertial direction, within tolerance_rad,
