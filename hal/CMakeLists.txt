@@ -1,7 +1,14 @@
-# HAL: interfaces at the root, one backend per sibling folder, picked per target here (never by
-# #ifdef inside drivers).
+# HAL: interfaces at the root (header-only, `#include "hal/serial_port.hpp"`), one backend per
+# sibling folder, picked per target here (never by #ifdef inside drivers).
+add_library(dss_hal INTERFACE)
+target_include_directories(dss_hal INTERFACE ${PROJECT_SOURCE_DIR})
+
 if(DSS_TARGET_MCU)
   add_library(dss_hal_mcu STATIC mcu/cmsdk_uart.cpp mcu/semihosting.cpp)
   target_include_directories(dss_hal_mcu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(dss_hal_mcu PRIVATE dss_warnings dss_firmware_codegen)
+  target_link_libraries(dss_hal_mcu PUBLIC dss_hal PRIVATE dss_warnings dss_firmware_codegen)
+else()
+  # In-memory scriptable backend for unit tests (host only).
+  add_library(dss_hal_fake STATIC fake/fake_serial_port.cpp fake/fake_block_storage.cpp)
+  target_link_libraries(dss_hal_fake PUBLIC dss_hal PRIVATE dss_warnings)
 endif()
