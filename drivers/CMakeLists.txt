@@ -1,1 +1,9 @@
-# Sensor drivers, written only against hal/ interfaces.
+# Sensor drivers, written only against hal/ interfaces. Each is a pure byte-at-a-time parser
+# (compiled here) plus a header-only polled adapter templated on the hal::SerialPort concept, so
+# the backend is whatever port the target links (mcu, posix, libusb, fake).
+add_library(dss_drivers STATIC
+  st16rt/nsp_parser.cpp
+  st16rt/st16rt_result.cpp
+  tufftilt/d801_parser.cpp)
+target_include_directories(dss_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dss_drivers PUBLIC dss_hal PRIVATE dss_warnings dss_firmware_codegen)
