@@ -1,0 +1,41 @@
+#pragma once
+// The configuration file of DESIGN.md §4: one JSON object, every field optional with the
+// defaults shown there. The parser works on text (no I/O); load_config_file reads a file.
+#include <string>
+#include <string_view>
+
+#include "astro/earth_orientation.hpp"
+#include "astro/refraction.hpp"
+#include "core/covariance.hpp"
+#include "core/inclinometer_model.hpp"
+#include "core/types.hpp"
+
+namespace dss::host {
+
+struct Config {
+  Mat3 c_sa = Mat3::Identity();  // F_A -> F_S ("c_sa" is row-major in the file)
+  double xi_arcsec = 0.0;        // deflection of the vertical, north
+  double eta_arcsec = 0.0;       //   and east
+  InclinometerCalibration incl;  // calibration r_x, r_y, S, K_S, K_Z, T_cal_c
+  double dt_s = 0.0;             // calibration timing offset (true - stamped)
+  double dphi_rad = 0.0;         // calibration latitude bias (reported = solved + dphi)
+  astro::EarthOrientationParams eop;
+  astro::Atmosphere atmosphere;
+  NoiseModel noise;              // sigma_star / sigma_incl (arcsec in the file)
+  std::string body = "earth";
+};
+
+struct ConfigParseResult {
+  bool ok = false;
+  std::string error;  // "config: <what>" when !ok
+};
+
+// Parses the JSON text. Unknown fields are ignored (files may carry more); a known field of
+// the wrong type or size, a non-finite number, an unsupported body or an unknown refraction
+// model is an error. `out` is written only on success.
+ConfigParseResult parse_config(std::string_view text, Config& out);
+
+// Reads and parses a file; the error names the file.
+ConfigParseResult load_config_file(const std::string& path, Config& out);
+
+}  // namespace dss::host

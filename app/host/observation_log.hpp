@@ -1,0 +1,72 @@
+#pragma once
+// The observation log of DESIGN.md §4: JSON Lines, one star-tracker frame per line. The
+// line parser works on text; ObservationLogReader reads a stream and counts what it drops.
+#include <cstdint>
+#include <istream>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "astro/time_scales.hpp"
+#include "core/types.hpp"
+
+namespace dss::host {
+
+struct StarRecord {
+  std::optional<std::uint32_t> id;
+  Vec3 v_s = Vec3::UnitZ();  // measured apparent unit vector in F_S (normalised on reading)
+  // Catalog data carried by the record (degrees, mas/yr, mas). When ra/dec are present they
+  // take precedence over the catalog and missing pmra/pmdec/plx count as 0.
+  std::optional<double> ra_deg, dec_deg, pmra_mas_per_yr, pmdec_mas_per_yr, plx_mas;
+  std::optional<double> mag;
+};
+
+struct InclRecord {
+  double x_deg = 0.0;
+  double y_deg = 0.0;
+  std::optional<double> temp_c;  // absent: no temperature correction (T = T_cal)
+};
+
+struct ObservationFrame {
+  int line = 0;             // 1-based line number in the log
+  std::string t;            // as written (ISO 8601, Z)
+  astro::UtcTime utc;
+  std::vector<StarRecord> stars;
+  std::optional<InclRecord> incl;
+  std::optional<Quat> q_si;  // C_SI, scalar first in the file, normalised on reading
+  std::optional<std::int32_t> orientation;
+};
+
+// Parses "YYYY-MM-DDThh:mm:ss[.ffffff]Z" (second 60 allowed on a leap-second day; up to 6
+// fraction digits, more are rounded). Returns false on anything else.
+bool parse_iso8601_utc(std::string_view text, astro::UtcTime& out,
+                       const astro::LeapSecondTable& table = astro::LeapSecondTable::builtin());
+// Formats with millisecond precision when exact, else microseconds.
+std::string format_iso8601_utc(const astro::UtcTime& t);
+
+struct LogLineResult {
+  std::optional<ObservationFrame> frame;  // set when the line is a valid frame
+  std::string error;                      // set when it is not: "line N: <what>"
+  std::optional<std::string> t;           // the line's "t" if it could be read
+};
+
+// One line. Blank lines are the caller's to skip.
+LogLineResult parse_observation_line(std::string_view line, int line_number);
+
+// Reads a log stream line by line (blank lines skipped).
+class ObservationLogReader {
+ public:
+  explicit ObservationLogReader(std::istream& in) : in_(in) {}
+  // False at the end of the stream. Otherwise `out` holds the next non-blank line's result.
+  bool next(LogLineResult& out);
+  int lines_read() const { return line_; }
+  int malformed() const { return malformed_; }
+
+ private:
+  std::istream& in_;
+  int line_ = 0;
+  int malformed_ = 0;
+};
+
+}  // namespace dss::host
