@@ -9,6 +9,13 @@ if(DSS_QEMU_SYSTEM_ARM)
             -semihosting-config enable=on,target=native -serial stdio -kernel ${DSS_FIRMWARE_ELF})
   set_tests_properties(firmware.selftest_in_qemu PROPERTIES TIMEOUT 60 LABELS "firmware"
     PASS_REGULAR_EXPRESSION "DSS selftest: .* err_prad=0 ")
+  set(DSS_CATALOG_SELFTEST_ELF "${PROJECT_SOURCE_DIR}/build/cortex-m7/bin/dss-catalog-selftest.elf" CACHE
+      FILEPATH "Catalog firmware image for the QEMU tests")
+  add_test(NAME firmware.catalog_selftest_in_qemu
+    COMMAND ${DSS_QEMU_SYSTEM_ARM} -M mps2-an500 -display none -monitor none
+            -semihosting-config enable=on,target=native -serial stdio -kernel ${DSS_CATALOG_SELFTEST_ELF})
+  set_tests_properties(firmware.catalog_selftest_in_qemu PROPERTIES TIMEOUT 60 LABELS "firmware"
+    PASS_REGULAR_EXPRESSION "DSS catalog selftest: .* wrong=0 ok")
 else()
   message(WARNING "qemu-system-arm not found: the firmware tests are not registered")
 endif()
