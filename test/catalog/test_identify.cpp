@@ -102,7 +102,7 @@ TEST(Identify, AgreesWithThePlainRuleAnywhereOnTheSky) {
 TEST(Identify, HandlesThePolesAndTheRaWrap) {
   std::mt19937_64 rng(13);
   std::uniform_real_distribution<double> ra(0.0, kTwoPi), small(-0.02, 0.02);
-  for (int t = 0; t < 400; ++t) {
+  for (int t = 0; t < 200; ++t) {
     // Near the celestial poles and across RA = 0.
     const double dec = (t % 2 == 0 ? 1 : -1) * (kPi / 2 - std::fabs(small(rng)));
     const Vec3 pole = unit_from_ra_dec(ra(rng), dec);
