@@ -18,3 +18,24 @@ if(NOT DSS_TARGET_MCU)
   target_include_directories(dss_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(dss_sim PUBLIC dss_core PRIVATE dss_warnings)
 endif()
+
+# Astronomy (firmware path): time scales, Earth orientation (IAU 2006/2000B), a compact Earth
+# ephemeris, apparent places and refraction.
+add_library(dss_astro STATIC
+  astro/apparent_place.cpp
+  astro/earth_ephemeris.cpp
+  astro/earth_orientation.cpp
+  astro/fundamental_arguments.cpp
+  astro/leap_seconds_list.cpp
+  astro/nutation_2000b.cpp
+  astro/refraction.cpp
+  astro/time_scales.cpp
+)
+target_include_directories(dss_astro PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dss_astro PUBLIC dss_core PRIVATE dss_warnings dss_firmware_codegen)
+
+# IAU 2000A nutation (1365 terms, ~50 KB of tables): host only, kept out of the firmware.
+if(NOT DSS_TARGET_MCU)
+  add_library(dss_astro_iau2000a STATIC astro/nutation_2000a.cpp)
+  target_link_libraries(dss_astro_iau2000a PUBLIC dss_astro PRIVATE dss_warnings dss_firmware_codegen)
+endif()

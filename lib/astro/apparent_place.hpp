@@ -30,6 +30,13 @@ struct StarPlace {
 StarPlace star_place_from_catalog_units(double ra_deg, double dec_deg, double pmra_mas_per_yr,
                                         double pmdec_mas_per_yr, double parallax_mas);
 
+// Light deflection by the Sun of a unit direction p (SOFA ldsun): e = unit vector from the Sun
+// to the observer, em = their distance (au).
+Vec3 sun_deflection(const Vec3& p, const Vec3& e, double em_au);
+// Relativistic aberration (SOFA ab): p natural direction, v_c observer's barycentric velocity
+// in units of c, s_au distance Sun-observer, bm1 = sqrt(1 - |v_c|^2).
+Vec3 relativistic_aberration(const Vec3& p, const Vec3& v_c, double s_au, double bm1);
+
 struct ApparentPlaceOptions {
   NutationFn nutation = &nutation_iau2000b;
   bool diurnal_aberration = true;  // include the observer's rotation velocity

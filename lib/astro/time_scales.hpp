@@ -50,6 +50,15 @@ class LeapSecondTable {
  public:
   static constexpr int kCapacity = 64;
 
+  constexpr LeapSecondTable() = default;
+  // Unchecked: for compile-time tables (assign() checks).
+  constexpr LeapSecondTable(std::span<const LeapSecondEntry> entries, std::int64_t expires_utc_s)
+      : size_(static_cast<int>(entries.size())), expires_utc_s_(expires_utc_s) {
+    for (std::size_t i = 0; i < entries.size() && i < static_cast<std::size_t>(kCapacity); ++i) {
+      entries_[i] = entries[i];
+    }
+  }
+
   // The table compiled into the library.
   static const LeapSecondTable& builtin();
 
