@@ -14,7 +14,13 @@ target_link_libraries(dss_core PUBLIC Eigen3::Eigen dss_eigen_config PRIVATE dss
 
 # Host-only simulation helpers (random scenes for tests, demos and Monte Carlo).
 if(NOT DSS_TARGET_MCU)
-  add_library(dss_sim STATIC sim/synthetic_frame.cpp)
+  add_library(dss_sim STATIC
+    sim/montecarlo.cpp
+    sim/performance_map.cpp
+    sim/pinhole_camera.cpp
+    sim/sky_source.cpp
+    sim/synthetic_frame.cpp)
   target_include_directories(dss_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(dss_sim PUBLIC dss_core PRIVATE dss_warnings)
+  find_package(Threads REQUIRED)
+  target_link_libraries(dss_sim PUBLIC dss_core Threads::Threads PRIVATE dss_warnings)
 endif()

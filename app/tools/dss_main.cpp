@@ -15,6 +15,8 @@ struct Subcommand {
 constexpr Subcommand kSubcommands[] = {
     {"demo", "solve simulated frames at a random site and compare with the truth",
      dss::tools::run_demo},
+    {"montecarlo", "Monte Carlo of fix error vs the covariance model (paper Fig. 7-10), CSV out",
+     dss::tools::run_montecarlo},
 };
 
 void usage(std::FILE* out) {
