@@ -1,0 +1,3 @@
+add_executable(dss_sim_tests test_montecarlo.cpp)
+target_link_libraries(dss_sim_tests PRIVATE dss_sim GTest::gtest_main dss_warnings)
+gtest_discover_tests(dss_sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

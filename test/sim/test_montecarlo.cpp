@@ -1,0 +1,186 @@
+// The Monte Carlo machinery (paper §5): the camera's field, the sky source's selection, the
+// tilt models, and the covariance model's accuracy over the Fig. 7 sweep (quick size).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "core/frames.hpp"
+#include "core/rotations.hpp"
+#include "sim/montecarlo.hpp"
+#include "sim/performance_map.hpp"
+#include "sim/pinhole_camera.hpp"
+#include "sim/sky_source.hpp"
+
+using namespace dss;
+using namespace dss::sim;
+
+namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+const StarListSky& synthetic_sky() {
+  static const StarListSky sky = make_synthetic_sky(9.0, 1);
+  return sky;
+}
+
+}  // namespace
+
+TEST(PinholeCamera, FieldOfTheST16RT) {
+  const PinholeCamera cam;
+  EXPECT_NEAR(cam.full_fov_x_rad() * kDegPerRad, 20.2, 0.05);
+  EXPECT_NEAR(cam.full_fov_y_rad() * kDegPerRad, 15.2, 0.05);
+  const Vec3 d = cam.direction_from_pixel({100.25, 1800.5});
+  const Vec2 uv = cam.pixel_from_direction(d);
+  EXPECT_NEAR(uv.x(), 100.25, 1e-9);
+  EXPECT_NEAR(uv.y(), 1800.5, 1e-9);
+  EXPECT_TRUE(cam.in_field(cam.direction_from_pixel({0.5, 0.5})));
+  EXPECT_TRUE(cam.in_field(Vec3::UnitZ()));
+  EXPECT_FALSE(cam.in_field(cam.direction_from_pixel({-1.0, 972.0})));
+  EXPECT_FALSE(cam.in_field(cam.direction_from_pixel({1296.0, 1945.0})));
+  EXPECT_FALSE(cam.in_field(-Vec3::UnitZ()));
+}
+
+TEST(SyntheticSky, CountsAndIsotropy) {
+  const StarListSky& sky = synthetic_sky();
+  const auto stars = sky.stars();
+  EXPECT_NEAR(static_cast<double>(stars.size()), 117000.0, 1.0);
+  // Counts per magnitude as on the real sky (Allen): within 2 %.
+  for (const auto& [m, n] : std::vector<std::pair<double, double>>{{6.0, 4850}, {8.0, 41000}}) {
+    const auto brighter = std::count_if(stars.begin(), stars.end(),
+                                        [m](const SkyStar& s) { return s.v_mag <= m; });
+    EXPECT_NEAR(static_cast<double>(brighter) / n, 1.0, 0.02) << "V <= " << m;
+  }
+  Vec3 mean = Vec3::Zero();
+  for (const SkyStar& s : stars) {
+    EXPECT_NEAR(s.dir_i.norm(), 1.0, 1e-12);
+    mean += s.dir_i;
+  }
+  EXPECT_LT((mean / static_cast<double>(stars.size())).norm(), 0.01);
+  EXPECT_TRUE(std::is_sorted(stars.begin(), stars.end(),
+                             [](const SkyStar& a, const SkyStar& b) { return a.v_mag < b.v_mag; }));
+}
+
+TEST(StarListSky, BrightestInFieldAgreesWithBruteForce) {
+  const StarListSky& sky = synthetic_sky();
+  const PinholeCamera cam;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-kPi, kPi);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Mat3 c_si = rotation_from_vector(Vec3(u(rng), u(rng), u(rng)) * 0.5);
+    std::array<FieldStar, 10> out;
+    const int n = sky.brightest_in_field(c_si, cam, 8.5, out);
+    std::vector<const SkyStar*> brute;
+    for (const SkyStar& s : sky.stars()) {
+      if (s.v_mag <= 8.5 && cam.in_field(c_si * s.dir_i)) brute.push_back(&s);
+      if (brute.size() == 10) break;
+    }
+    ASSERT_EQ(n, static_cast<int>(brute.size()));
+    for (int i = 0; i < n; ++i) {
+      EXPECT_EQ(out[static_cast<std::size_t>(i)].id, brute[static_cast<std::size_t>(i)]->id);
+      EXPECT_TRUE(cam.in_field(out[static_cast<std::size_t>(i)].s_s));
+    }
+  }
+}
+
+TEST(MonteCarlo, TiltModelsDrawTheStatedTilts) {
+  SweepConfig config;
+  std::mt19937_64 rng(3);
+  for (TiltModel model : {TiltModel::kUniformAngle, TiltModel::kUniformCap, TiltModel::kFixedAngle}) {
+    OrientationSpec spec;
+    spec.tilt_model = model;
+    spec.tilt_rad = 10.0 * kRadPerDeg;
+    double sum = 0.0;
+    for (int j = 0; j < 400; ++j) {
+      const Geometry g = make_geometry(synthetic_sky(), config, spec, j, rng);
+      ASSERT_EQ(g.status, Status::kOk);
+      EXPECT_EQ(g.clean.n_stars, 10);
+      EXPECT_LE(g.tilt_rad, spec.tilt_rad + 1e-9) << to_string(model);
+      if (model == TiltModel::kFixedAngle) {
+        EXPECT_NEAR(g.tilt_rad, spec.tilt_rad, 1e-9);
+      }
+      sum += g.tilt_rad / spec.tilt_rad;
+    }
+    // Mean tilt / max: 1/2 for uniform in angle, 2/3 for uniform over the cap, 1 when fixed.
+    const double expect = model == TiltModel::kUniformAngle ? 0.5
+                          : model == TiltModel::kUniformCap ? 2.0 / 3.0
+                                                            : 1.0;
+    EXPECT_NEAR(sum / 400.0, expect, 0.04) << to_string(model);
+  }
+}
+
+TEST(MonteCarlo, ResultsDoNotDependOnTheThreadCount) {
+  SweepConfig config;
+  OrientationSpec orient;
+  const std::vector<StepSpec> steps = equal_noise_steps(config, 6, 10.0, 500.0, 1, 50);
+  config.threads = 1;
+  const auto one = run_sweep(synthetic_sky(), config, orient, steps, {}, {});
+  config.threads = 3;
+  const auto three = run_sweep(synthetic_sky(), config, orient, steps, {}, {});
+  ASSERT_EQ(one.size(), three.size());
+  for (std::size_t k = 0; k < one.size(); ++k) {
+    EXPECT_EQ(one[k].n_fixes, 50);
+    EXPECT_EQ(one[k].emp_cov_m2, three[k].emp_cov_m2);
+    EXPECT_EQ(one[k].pred_cov_m2, three[k].pred_cov_m2);
+  }
+}
+
+// Issue acceptance: over the Fig. 7 sweep (equal angular noise 6 m ... 1.8 km, one random
+// orientation per step with tilt sigma 2 deg, many images each), the median of predicted /
+// empirical is within 5 % of 1 for sigma_geo and within 10 % for north and east.
+TEST(MonteCarlo, CovarianceModelMatchesTheFig7Sweep) {
+  SweepConfig config;
+  OrientationSpec orient;  // random heading, tilt N(0, 2 deg) per axis
+  const std::vector<StepSpec> steps = equal_noise_steps(config, 60, 6.0, 1800.0, 1, 250);
+  const auto results = run_sweep(synthetic_sky(), config, orient, steps, {}, {});
+  std::vector<double> north, east, geo;
+  for (const StepResult& r : results) {
+    ASSERT_EQ(r.n_fixes, 250);
+    north.push_back(std::sqrt(r.pred_cov_m2(0, 0) / r.emp_cov_m2(0, 0)));
+    east.push_back(std::sqrt(r.pred_cov_m2(1, 1) / r.emp_cov_m2(1, 1)));
+    geo.push_back(std::sqrt(r.pred_cov_m2.trace() / r.emp_cov_m2.trace()));
+  }
+  EXPECT_NEAR(median(geo), 1.0, 0.05);
+  EXPECT_NEAR(median(north), 1.0, 0.10);
+  EXPECT_NEAR(median(east), 1.0, 0.10);
+  // The sweep spans the stated range: the first and last steps' sigma_geo scale with the noise.
+  EXPECT_GT(std::sqrt(results.back().emp_cov_m2.trace()) / std::sqrt(results.front().emp_cov_m2.trace()), 100.0);
+}
+
+TEST(PerformanceMap, SplitReadsOffTheLineOfEqualContribution) {
+  NoiseSplit s;
+  s.star_m2_per_arcsec2 = 900.0;
+  s.incl_m2_per_arcsec2 = 1600.0;
+  EXPECT_NEAR(s.ratio(), 4.0 / 3.0, 1e-12);
+  const double star = s.star_arcsec_for(100.0), incl = s.incl_arcsec_for(100.0);
+  EXPECT_NEAR(star / incl, s.ratio(), 1e-12);
+  EXPECT_NEAR(s.sigma_geo_m(star, incl), 100.0, 1e-9);
+  // Equal contributions on the line.
+  EXPECT_NEAR(s.star_m2_per_arcsec2 * star * star, s.incl_m2_per_arcsec2 * incl * incl, 1e-9);
+}
+
+// The map's empirical scatter gives the same split as the covariance model (strapdown tilts).
+TEST(PerformanceMap, EmpiricalSplitAgreesWithPrediction) {
+  SweepConfig config;
+  OrientationSpec orient;
+  orient.tilt_model = TiltModel::kUniformAngle;
+  orient.tilt_rad = 10.0 * kRadPerDeg;
+  const auto pool = draw_pool(synthetic_sky(), config, orient, 100, 9);
+  const std::vector<StepSpec> steps = grid_steps(5, 0.5, 20.0);
+  const auto results = run_sweep(synthetic_sky(), config, orient, steps, pool, {});
+  const NoiseSplit pred = predicted_split(pool), emp = empirical_split(steps, results);
+  EXPECT_EQ(pred.n, 100);
+  EXPECT_NEAR(emp.star_m2_per_arcsec2 / pred.star_m2_per_arcsec2, 1.0, 0.15);
+  EXPECT_NEAR(emp.incl_m2_per_arcsec2 / pred.incl_m2_per_arcsec2, 1.0, 0.15);
+  // A map point is the RMS over the pool of the per-geometry predictions.
+  const StepResult& r = results[12];
+  EXPECT_NEAR(std::sqrt(r.pred_cov_m2.trace()),
+              pred.sigma_geo_m(steps[12].sigma_star_rad * kArcsecPerRad,
+                               steps[12].sigma_incl_rad * kArcsecPerRad),
+              0.02 * std::sqrt(r.pred_cov_m2.trace()));
+}
