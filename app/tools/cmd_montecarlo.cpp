@@ -46,6 +46,7 @@ struct Options {
   double fig9_noise_m = 300.0;
   int grid = 0, trials = 0;
   double grid_min_arcsec = 0.1, grid_max_arcsec = 20.0;
+  std::string write_sky;
 };
 
 // Writes a file only when the whole text is ready, so a failed run leaves nothing half-written.
@@ -352,6 +353,8 @@ int run_montecarlo(int argc, char** argv) {
       ->check(CLI::Range(1e-3, 3600.0));
   app.add_option("--grid-max-arcsec", o.grid_max_arcsec, "fig 10: largest noise on each axis")
       ->check(CLI::Range(1e-3, 3600.0));
+  app.add_option("--write-sky", o.write_sky,
+                 "also write the sky used (id,x,y,z,v_mag in F_I, brightest first) to this CSV");
   app.get_formatter()->column_width(34);
   CLI11_PARSE(app, argc, argv);
   if (o.noise_max_m < o.noise_min_m || o.grid_max_arcsec < o.grid_min_arcsec) {
@@ -386,6 +389,14 @@ int run_montecarlo(int argc, char** argv) {
                o.sky.c_str(), sky.stars().size(), o.mag_limit, sky_timer.seconds(),
                config.camera.full_fov_x_rad() * kDegPerRad,
                config.camera.full_fov_y_rad() * kDegPerRad);
+  if (!o.write_sky.empty()) {
+    std::string csv = "id,x,y,z,v_mag\n";
+    for (const sim::SkyStar& st : sky.stars()) {
+      csv += fmt("%u,%.12f,%.12f,%.12f,%.3f\n", st.id, st.dir_i.x(), st.dir_i.y(), st.dir_i.z(),
+                 st.v_mag);
+    }
+    if (!write_file(o.write_sky, csv)) return 1;
+  }
   switch (o.figure) {
     case 7:
     case 8: return run_sweep_figure(o, sky, config);

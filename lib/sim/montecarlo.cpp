@@ -45,23 +45,22 @@ std::uint64_t splitmix64(std::uint64_t x) {
 }
 
 // Inclinometer tilts (beta, gamma of eq. 9) for a tilt drawn from the model.
-TiltAngles draw_tilt(const OrientationSpec& spec, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u01(0.0, 1.0);
+TiltAngles draw_tilt(const OrientationSpec& spec, Xoshiro256pp& rng) {
+  const NormalZiggurat& n01 = standard_normal();
   if (spec.tilt_model == TiltModel::kGaussianPerAxis) {
-    std::normal_distribution<double> n(0.0, spec.tilt_rad);
-    const double beta = n(rng);
-    return {beta, n(rng)};
+    const double beta = spec.tilt_rad * n01(rng);
+    return {beta, spec.tilt_rad * n01(rng)};
   }
   double tilt = spec.tilt_rad;
   if (spec.tilt_model == TiltModel::kUniformAngle) {
-    tilt = spec.tilt_rad * u01(rng);
+    tilt = spec.tilt_rad * rng.uniform();
   } else if (spec.tilt_model == TiltModel::kUniformCap) {
-    tilt = std::acos(1.0 - u01(rng) * (1.0 - std::cos(spec.tilt_rad)));
+    tilt = std::acos(1.0 - rng.uniform() * (1.0 - std::cos(spec.tilt_rad)));
   }
   // Tilt the unit by `tilt` about a horizontal axis of random azimuth; read beta and gamma back
   // from the gravity direction it then senses (any residual turn about the vertical is a change
   // of heading, and the heading is drawn separately).
-  const double az = kTwoPi * u01(rng);
+  const double az = kTwoPi * rng.uniform();
   const Mat3 c_al = rotation_from_vector(tilt * Vec3(std::cos(az), std::sin(az), 0.0));
   return tilt_from_gravity_a(c_al * Vec3(0.0, 0.0, -1.0));
 }
@@ -92,13 +91,13 @@ struct Accumulator {
 
 // `images` noisy images of one geometry. Allocation-free.
 void simulate_images(const Geometry& geo, const SweepConfig& config, const StepSpec& step,
-                     std::mt19937_64& rng, StarBatch& batch, Accumulator& acc,
+                     Xoshiro256pp& rng, StarBatch& batch, Accumulator& acc,
                      std::vector<Vec2>* points) {
   if (geo.status != Status::kOk) {
     acc.failed += step.images_per_orientation;
     return;
   }
-  std::normal_distribution<double> n01(0.0, 1.0);
+  const NormalZiggurat& n01 = standard_normal();
   const NoiseModel noise{step.sigma_star_rad, step.sigma_incl_rad};
   const SolveOptions options{};
   batch = geo.clean;
@@ -140,7 +139,7 @@ StepResult run_step(const SkySource& sky, const SweepConfig& config,
                     const OrientationSpec& orientation, const StepSpec& step,
                     std::span<const Geometry> pool, std::uint64_t step_seed,
                     std::atomic<long>& done) {
-  std::mt19937_64 rng(step_seed);
+  Xoshiro256pp rng(step_seed);
   StepResult r;
   std::vector<Geometry> own;
   if (pool.empty()) {
@@ -182,15 +181,14 @@ StepResult run_step(const SkySource& sky, const SweepConfig& config,
 }  // namespace
 
 Geometry make_geometry(const SkySource& sky, const SweepConfig& config,
-                       const OrientationSpec& spec, int j, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u01(0.0, 1.0);
+                       const OrientationSpec& spec, int j, Xoshiro256pp& rng) {
   Geometry geo;
   SyntheticScene scene;
   scene.lat_rad = config.lat_rad;
   scene.lon_rad = config.lon_rad;
   scene.c_sa = config.c_sa;
   scene.heading_rad = spec.headings_rad.empty()
-                          ? kTwoPi * u01(rng)
+                          ? kTwoPi * rng.uniform()
                           : spec.headings_rad[static_cast<std::size_t>(j) % spec.headings_rad.size()];
   const TiltAngles tilt = spec.tilt_rad > 0.0 ? draw_tilt(spec, rng) : TiltAngles{};
   scene.beta_rad = tilt.beta_rad;

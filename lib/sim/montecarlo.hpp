@@ -17,6 +17,7 @@
 #include "core/status.hpp"
 #include "core/types.hpp"
 #include "sim/pinhole_camera.hpp"
+#include "sim/random.hpp"
 #include "sim/sky_source.hpp"
 
 namespace dss::sim {
@@ -64,7 +65,7 @@ struct Geometry {
 
 // One orientation drawn from `spec` (orientation index j picks the heading from a fixed list).
 Geometry make_geometry(const SkySource& sky, const SweepConfig& config,
-                       const OrientationSpec& spec, int j, std::mt19937_64& rng);
+                       const OrientationSpec& spec, int j, Xoshiro256pp& rng);
 
 struct StepSpec {
   double sigma_star_rad = 0.0;

@@ -63,7 +63,7 @@ NoiseSplit empirical_split(std::span<const StepSpec> steps, std::span<const Step
 
 std::vector<Geometry> draw_pool(const SkySource& sky, const SweepConfig& config,
                                 const OrientationSpec& spec, int n, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
+  Xoshiro256pp rng(seed);
   std::vector<Geometry> pool;
   pool.reserve(static_cast<std::size_t>(n));
   for (int j = 0; j < n; ++j) pool.push_back(make_geometry(sky, config, spec, j, rng));

@@ -90,7 +90,7 @@ TEST(StarListSky, BrightestInFieldAgreesWithBruteForce) {
 
 TEST(MonteCarlo, TiltModelsDrawTheStatedTilts) {
   SweepConfig config;
-  std::mt19937_64 rng(3);
+  Xoshiro256pp rng(3);
   for (TiltModel model : {TiltModel::kUniformAngle, TiltModel::kUniformCap, TiltModel::kFixedAngle}) {
     OrientationSpec spec;
     spec.tilt_model = model;
@@ -183,4 +183,34 @@ TEST(PerformanceMap, EmpiricalSplitAgreesWithPrediction) {
               pred.sigma_geo_m(steps[12].sigma_star_rad * kArcsecPerRad,
                                steps[12].sigma_incl_rad * kArcsecPerRad),
               0.02 * std::sqrt(r.pred_cov_m2.trace()));
+}
+
+// The ziggurat's deviates have the moments and tails of N(0, 1).
+TEST(Random, ZigguratIsStandardNormal) {
+  Xoshiro256pp rng(11);
+  const NormalZiggurat& n01 = standard_normal();
+  constexpr int kN = 2000000;
+  double m1 = 0, m2 = 0, m4 = 0;
+  int beyond_2 = 0, beyond_3p5 = 0;
+  for (int i = 0; i < kN; ++i) {
+    const double x = n01(rng);
+    m1 += x;
+    m2 += x * x;
+    m4 += x * x * x * x;
+    beyond_2 += std::fabs(x) > 2.0;
+    beyond_3p5 += std::fabs(x) > 3.5;  // only the tail routine makes these
+  }
+  EXPECT_NEAR(m1 / kN, 0.0, 0.003);
+  EXPECT_NEAR(m2 / kN, 1.0, 0.003);
+  EXPECT_NEAR(m4 / kN, 3.0, 0.03);
+  EXPECT_NEAR(beyond_2 / double(kN), 0.0455003, 0.0005);
+  EXPECT_NEAR(beyond_3p5 / double(kN), 4.6525e-4, 0.5e-4);
+  double u_sum = 0;
+  for (int i = 0; i < 100000; ++i) {
+    const double u = rng.uniform();
+    ASSERT_GE(u, 0.0);
+    ASSERT_LT(u, 1.0);
+    u_sum += u;
+  }
+  EXPECT_NEAR(u_sum / 100000, 0.5, 0.003);
 }
