@@ -47,6 +47,8 @@ struct Options {
   int grid = 0, trials = 0;
   double grid_min_arcsec = 0.1, grid_max_arcsec = 20.0;
   std::string write_sky;
+  bool unit_norm = false;
+  bool fixed_sky = false;
 };
 
 // Writes a file only when the whole text is ready, so a failed run leaves nothing half-written.
@@ -247,13 +249,13 @@ int run_fig10(const Options& o, const sim::SkySource& sky, SweepConfig config) {
   std::string map =
       "mechanization,sigma_star_arcsec,sigma_incl_arcsec,pred_geo_m,emp_geo_m,n_fixes\n";
   std::string thresholds =
-      "mechanization,tilt_model,tilt_deg,source,ratio,paper_ratio,star_100m_arcsec,"
+      "mechanization,tilt_model,tilt_deg,sky,source,ratio,paper_ratio,star_100m_arcsec,"
       "incl_100m_arcsec,star_25m_arcsec,incl_25m_arcsec,own_sensors_geo_m,paper_own_geo_m,"
       "n\n";
   auto threshold_row = [&](const Mechanization& m, const char* model, double tilt_deg,
-                           const char* source, const sim::NoiseSplit& s) {
-    thresholds += fmt("%s,%s,%.4f,%s,%.4f,%.2f,%.4f,%.4f,%.4f,%.4f,%.2f,%.1f,%d\n", m.name, model,
-                      tilt_deg, source, s.ratio(), m.paper_ratio, s.star_arcsec_for(100.0),
+                           const char* sky_mode, const char* source, const sim::NoiseSplit& s) {
+    thresholds += fmt("%s,%s,%.4f,%s,%s,%.4f,%.2f,%.4f,%.4f,%.4f,%.4f,%.2f,%.1f,%d\n", m.name,
+                      model, tilt_deg, sky_mode, source, s.ratio(), m.paper_ratio, s.star_arcsec_for(100.0),
                       s.incl_arcsec_for(100.0), s.star_arcsec_for(25.0), s.incl_arcsec_for(25.0),
                       s.sigma_geo_m(7.2, m.own_incl_arcsec), m.paper_sigma_geo_m, s.n);
   };
@@ -264,6 +266,7 @@ int run_fig10(const Options& o, const sim::SkySource& sky, SweepConfig config) {
     OrientationSpec orient;
     orient.tilt_model = m.model;
     orient.tilt_rad = m.tilt_deg * kRadPerDeg;
+    orient.random_sky = !o.fixed_sky;
     const std::vector<Geometry> pool = sim::draw_pool(sky, config, orient, trials, o.seed + ++salt);
     ProgressBar bar(m.name);
     const std::vector<StepResult> results = sim::run_sweep(
@@ -274,30 +277,37 @@ int run_fig10(const Options& o, const sim::SkySource& sky, SweepConfig config) {
                  steps[k].sigma_incl_rad * kArcsecPerRad, std::sqrt(results[k].pred_cov_m2.trace()),
                  std::sqrt(results[k].emp_cov_m2.trace()), results[k].n_fixes);
     }
-    threshold_row(m, to_string(m.model), m.tilt_deg, "predicted", sim::predicted_split(pool));
-    threshold_row(m, to_string(m.model), m.tilt_deg, "empirical",
+    const char* sky_mode = o.fixed_sky ? "fixed" : "random";
+    threshold_row(m, to_string(m.model), m.tilt_deg, sky_mode, "map-predicted",
+                  sim::predicted_split(pool));
+    threshold_row(m, to_string(m.model), m.tilt_deg, sky_mode, "map-empirical",
                   sim::empirical_split(steps, results));
   }
-  // How far the threshold moves with the tilt distribution (the paper does not say which it used).
+  // How far the threshold moves with the tilt distribution (the paper does not say which it
+  // used), and with the sky: a random sidereal time per orientation, or the one sky of --era-deg.
   struct Variant {
     const Mechanization* mech;
     TiltModel model;
     double tilt_deg;
   };
   const Variant variants[] = {
-      {&mechs[0], TiltModel::kUniformCap, 10.0},    {&mechs[0], TiltModel::kFixedAngle, 10.0},
-      {&mechs[0], TiltModel::kGaussianPerAxis, 5.0}, {&mechs[0], TiltModel::kFixedAngle, 0.0},
-      {&mechs[1], TiltModel::kUniformCap, 0.02},    {&mechs[1], TiltModel::kGaussianPerAxis, 2.0},
+      {&mechs[0], TiltModel::kUniformAngle, 10.0},  {&mechs[0], TiltModel::kUniformCap, 10.0},
+      {&mechs[0], TiltModel::kFixedAngle, 10.0},    {&mechs[0], TiltModel::kGaussianPerAxis, 5.0},
+      {&mechs[1], TiltModel::kUniformAngle, 0.02},  {&mechs[1], TiltModel::kUniformCap, 0.02},
+      {&mechs[1], TiltModel::kFixedAngle, 0.0},     {&mechs[1], TiltModel::kGaussianPerAxis, 2.0},
   };
   const int variant_trials = o.quick ? 300 : 4000;
-  for (const Variant& v : variants) {
-    OrientationSpec orient;
-    orient.tilt_model = v.model;
-    orient.tilt_rad = v.tilt_deg * kRadPerDeg;
-    const std::vector<Geometry> pool =
-        sim::draw_pool(sky, config, orient, variant_trials, o.seed + ++salt);
-    threshold_row(*v.mech, to_string(v.model), v.tilt_deg, "predicted",
-                  sim::predicted_split(pool));
+  for (const bool random_sky : {true, false}) {
+    for (const Variant& v : variants) {
+      OrientationSpec orient;
+      orient.tilt_model = v.model;
+      orient.tilt_rad = v.tilt_deg * kRadPerDeg;
+      orient.random_sky = random_sky;
+      const std::vector<Geometry> pool =
+          sim::draw_pool(sky, config, orient, variant_trials, o.seed + ++salt);
+      threshold_row(*v.mech, to_string(v.model), v.tilt_deg, random_sky ? "random" : "fixed",
+                    "predicted", sim::predicted_split(pool));
+    }
   }
   const double secs = timer.seconds();
   const std::filesystem::path dir(o.out_dir);
@@ -355,6 +365,11 @@ int run_montecarlo(int argc, char** argv) {
       ->check(CLI::Range(1e-3, 3600.0));
   app.add_option("--write-sky", o.write_sky,
                  "also write the sky used (id,x,y,z,v_mag in F_I, brightest first) to this CSV");
+  app.add_flag("--fixed-sky", o.fixed_sky,
+               "fig 10: every orientation under the sky of --era-deg (default: each at a random "
+               "sidereal time)");
+  app.add_flag("--unit-norm", o.unit_norm,
+               "solve with the exact unit-norm solve (eq. 17-22) instead of eq. 25");
   app.get_formatter()->column_width(34);
   CLI11_PARSE(app, argc, argv);
   if (o.noise_max_m < o.noise_min_m || o.grid_max_arcsec < o.grid_min_arcsec) {
@@ -380,6 +395,7 @@ int run_montecarlo(int argc, char** argv) {
   config.max_stars = o.max_stars;
   config.mag_limit = o.mag_limit;
   config.seed = o.seed;
+  config.unit_norm = o.unit_norm;
   const unsigned hw = std::thread::hardware_concurrency();
   config.threads = o.threads > 0 ? o.threads : static_cast<int>(hw > 0 ? hw : 1);
 

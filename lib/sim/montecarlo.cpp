@@ -119,7 +119,9 @@ void simulate_images(const Geometry& geo, const SweepConfig& config, const StepS
       continue;
     }
     batch.set_gravity(0, config.c_sa * g_a);
-    if (solve_gravity(batch, options, sol) != Status::kOk ||
+    const Status solved = config.unit_norm ? solve_gravity_unit_norm(batch, options, sol)
+                                           : solve_gravity(batch, options, sol);
+    if (solved != Status::kOk ||
         fix_covariance(batch, sol, noise, kWgs84, cov) != Status::kOk) {
       ++acc.failed;
       continue;
@@ -196,7 +198,8 @@ Geometry make_geometry(const SkySource& sky, const SweepConfig& config,
   geo.heading_rad = scene.heading_rad;
 
   const Mat3 c_fs = scene_c_fs(scene);
-  const Mat3 c_fi = rot3(config.era_rad);
+  geo.era_rad = spec.random_sky ? kTwoPi * rng.uniform() : config.era_rad;
+  const Mat3 c_fi = rot3(geo.era_rad);
   const Mat3 c_si = c_fs.transpose() * c_fi;
   const Vec3 g_f = gravity_f_from_lat_lon(config.lat_rad, config.lon_rad);
   const Vec3 g_s = c_fs.transpose() * g_f;

@@ -36,6 +36,9 @@ struct OrientationSpec {
   double tilt_rad = 2.0 * kRadPerDeg;
   // Empty: heading uniform in [0, 2 pi). Otherwise orientation j of a step has heading j mod size.
   std::vector<double> headings_rad;
+  // Each geometry at its own random Earth rotation angle (a random sidereal time, so a random
+  // patch of the site's sky) instead of config.era_rad: averages over star geometries.
+  bool random_sky = false;
 };
 
 struct SweepConfig {
@@ -48,12 +51,16 @@ struct SweepConfig {
   int max_stars = 10;
   std::uint64_t seed = 1;
   int threads = 2;
+  // Solve each image with the exact unit-norm solve (eq. 17-22) instead of eq. 25. The
+  // covariance model stays that of eq. 46-52 (derived for eq. 25).
+  bool unit_norm = false;
 };
 
 struct Geometry {
   Status status = Status::kNoData;  // kOk, or kTooFewStars when fewer than 3 stars are in view
   double heading_rad = 0.0;
   double tilt_rad = 0.0;            // angle of the boresight from the zenith
+  double era_rad = 0.0;             // Earth rotation angle used (C_FI = R3(era))
   StarBatch clean;                  // true s_F, s_S and g_S (one frame)
   std::array<Vec3, kMaxStars> tangent_a{}, tangent_b{};  // orthonormal pair normal to each s_S
   double theta_x_rad = 0.0, theta_y_rad = 0.0;          // true inclinometer angles
