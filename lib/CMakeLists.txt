@@ -25,3 +25,10 @@ if(NOT DSS_TARGET_MCU)
   target_link_libraries(dss_sim PUBLIC dss_core Threads::Threads PRIVATE dss_warnings)
 endif()
 add_subdirectory(catalog)
+
+# The star catalog as a Monte Carlo sky source (a target of its own, so that dss_sim does not
+# decide which catalog variant its users link).
+if(NOT DSS_TARGET_MCU)
+  add_library(dss_sim_catalog STATIC sim/catalog_sky.cpp)
+  target_link_libraries(dss_sim_catalog PUBLIC dss_sim dss_catalog_host PRIVATE dss_warnings)
+endif()

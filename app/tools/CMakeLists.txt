@@ -5,4 +5,4 @@ add_executable(dss
   cmd_demo.cpp
   cmd_montecarlo.cpp)
 target_include_directories(dss PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(dss PRIVATE dss_host dss_sim CLI11::CLI11 dss_warnings)
+target_link_libraries(dss PRIVATE dss_host dss_sim dss_sim_catalog CLI11::CLI11 dss_warnings)

@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "sim/catalog_sky.hpp"
 #include "sim/montecarlo.hpp"
 #include "sim/performance_map.hpp"
 #include "sim/sky_source.hpp"
@@ -35,7 +36,7 @@ struct Options {
   std::string out_dir;
   int threads = 0;
   std::uint64_t seed = 1;
-  std::string sky = "synthetic";
+  std::string sky = "catalog";
   double lat_deg = 43.7735, lon_deg = -79.5019, era_deg = 0.0;
   int max_stars = 10;
   double mag_limit = 9.0;
@@ -334,8 +335,10 @@ int run_montecarlo(int argc, char** argv) {
   app.add_option("--threads", o.threads, "worker threads (default: all cores)")
       ->check(CLI::Range(1, 256));
   app.add_option("--seed", o.seed, "random seed (results do not depend on --threads)");
-  app.add_option("--sky", o.sky, "star source: synthetic (uniform sky, real magnitude counts)")
-      ->check(CLI::IsMember({"synthetic"}));
+  app.add_option("--sky", o.sky,
+                 "star source: catalog (the built-in catalog, J2000 positions) or synthetic "
+                 "(uniform sky with the real sky's counts per magnitude)")
+      ->check(CLI::IsMember({"catalog", "synthetic"}));
   app.add_option("--lat-deg", o.lat_deg, "site geodetic latitude")->check(CLI::Range(-89.0, 89.0));
   app.add_option("--lon-deg", o.lon_deg, "site east longitude")->check(CLI::Range(-180.0, 180.0));
   app.add_option("--era-deg", o.era_deg, "Earth rotation angle (which sky is overhead)");
@@ -400,7 +403,8 @@ int run_montecarlo(int argc, char** argv) {
   config.threads = o.threads > 0 ? o.threads : static_cast<int>(hw > 0 ? hw : 1);
 
   const Timer sky_timer;
-  const sim::StarListSky sky = sim::make_synthetic_sky(o.mag_limit, o.seed);
+  const sim::StarListSky sky = o.sky == "catalog" ? sim::make_catalog_sky(o.mag_limit)
+                                                  : sim::make_synthetic_sky(o.mag_limit, o.seed);
   std::fprintf(stderr, "dss montecarlo: sky: %s, %zu stars V <= %.1f (%.2f s); camera %.1f x %.1f deg\n",
                o.sky.c_str(), sky.stars().size(), o.mag_limit, sky_timer.seconds(),
                config.camera.full_fov_x_rad() * kDegPerRad,

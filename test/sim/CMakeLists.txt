@@ -5,3 +5,7 @@ gtest_discover_tests(dss_sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 add_test(NAME cli_montecarlo
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_montecarlo_test.sh $<TARGET_FILE:dss> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_montecarlo PROPERTIES LABELS unit TIMEOUT 120)
+
+add_executable(dss_sim_catalog_tests test_catalog_sky.cpp)
+target_link_libraries(dss_sim_catalog_tests PRIVATE dss_sim_catalog GTest::gtest_main dss_warnings)
+gtest_discover_tests(dss_sim_catalog_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
