@@ -14,9 +14,15 @@ target_link_libraries(dss_core PUBLIC Eigen3::Eigen dss_eigen_config PRIVATE dss
 
 # Host-only simulation helpers (random scenes for tests, demos and Monte Carlo).
 if(NOT DSS_TARGET_MCU)
-  add_library(dss_sim STATIC sim/synthetic_frame.cpp)
+  add_library(dss_sim STATIC
+    sim/montecarlo.cpp
+    sim/performance_map.cpp
+    sim/pinhole_camera.cpp
+    sim/sky_source.cpp
+    sim/synthetic_frame.cpp)
   target_include_directories(dss_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(dss_sim PUBLIC dss_core PRIVATE dss_warnings)
+  find_package(Threads REQUIRED)
+  target_link_libraries(dss_sim PUBLIC dss_core Threads::Threads PRIVATE dss_warnings)
 endif()
 add_subdirectory(catalog)
 
@@ -39,4 +45,11 @@ target_link_libraries(dss_astro PUBLIC dss_core PRIVATE dss_warnings dss_firmwar
 if(NOT DSS_TARGET_MCU)
   add_library(dss_astro_iau2000a STATIC astro/nutation_2000a.cpp)
   target_link_libraries(dss_astro_iau2000a PUBLIC dss_astro PRIVATE dss_warnings dss_firmware_codegen)
+endif()
+
+# The star catalog as a Monte Carlo sky source (a target of its own, so that dss_sim does not
+# decide which catalog variant its users link).
+if(NOT DSS_TARGET_MCU)
+  add_library(dss_sim_catalog STATIC sim/catalog_sky.cpp)
+  target_link_libraries(dss_sim_catalog PUBLIC dss_sim dss_catalog_host PRIVATE dss_warnings)
 endif()
