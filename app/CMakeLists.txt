@@ -1,4 +1,5 @@
 # The superloop firmware (MCU) and the host tools.
+add_subdirectory(protocol)
 if(DSS_TARGET_MCU)
   add_executable(dss-firmware.elf
     firmware/selftest_main.cpp

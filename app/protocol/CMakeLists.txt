@@ -1,0 +1,11 @@
+# The frame protocol (DESIGN.md §5, PROTOCOL.md): COBS, CRC-32C, frames, messages, commands and
+# the settings record. Firmware path: no heap, no exceptions, builds for the Cortex-M7 too.
+add_library(dss_protocol STATIC
+  cobs.cpp
+  commands.cpp
+  crc32c.cpp
+  frame.cpp
+  messages.cpp
+  settings.cpp)
+target_include_directories(dss_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(dss_protocol PRIVATE dss_warnings dss_firmware_codegen)

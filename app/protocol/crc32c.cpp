@@ -1,0 +1,28 @@
+#include "protocol/crc32c.hpp"
+
+#include <array>
+
+namespace dss::protocol {
+
+namespace {
+
+constexpr std::array<std::uint32_t, 256> make_table() {
+  std::array<std::uint32_t, 256> t{};
+  for (std::uint32_t i = 0; i < 256u; ++i) {
+    std::uint32_t c = i;
+    for (int k = 0; k < 8; ++k) c = (c & 1u) ? (c >> 1) ^ 0x82F63B78u : c >> 1;
+    t[i] = c;
+  }
+  return t;
+}
+
+constexpr std::array<std::uint32_t, 256> kTable = make_table();
+
+}  // namespace
+
+std::uint32_t crc32c_update(std::uint32_t state, const std::uint8_t* data, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) state = kTable[(state ^ data[i]) & 0xFFu] ^ (state >> 8);
+  return state;
+}
+
+}  // namespace dss::protocol

@@ -1,0 +1,43 @@
+#include "protocol/settings.hpp"
+
+namespace dss::protocol {
+
+bool is_rotation(const MountSettings& m) {
+  const double* c = m.c_sa;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      const double d = c[3 * i] * c[3 * j] + c[3 * i + 1] * c[3 * j + 1] + c[3 * i + 2] * c[3 * j + 2];
+      if (std::fabs(d - (i == j ? 1.0 : 0.0)) > 1e-6) return false;
+    }
+  }
+  const double det = c[0] * (c[4] * c[8] - c[5] * c[7]) - c[1] * (c[3] * c[8] - c[5] * c[6]) +
+                     c[2] * (c[3] * c[7] - c[4] * c[6]);
+  return det > 0.0;
+}
+
+std::size_t write_settings(const Settings& s, std::uint8_t* out, std::size_t capacity) {
+  Settings copy = s;
+  ByteWriter w(out, capacity);
+  FieldWriter fw(w);
+  visit_fields(copy, fw);
+  return w.ok() ? w.size() : 0;
+}
+
+bool read_settings(const std::uint8_t* data, std::size_t n, Settings& out) {
+  Settings s;
+  ByteReader r(data, n);
+  FieldReader fr(r);
+  visit_fields(s, fr);
+  if (!r.done() || fr.problem() != FieldReader::kFine || !is_rotation(s.mount)) return false;
+  out = s;
+  return true;
+}
+
+bool settings_valid(const Settings& s) {
+  std::uint8_t buf[encoded_size<Settings>()];
+  const std::size_t n = write_settings(s, buf, sizeof buf);
+  Settings check;
+  return n == sizeof buf && read_settings(buf, n, check);
+}
+
+}  // namespace dss::protocol

@@ -1,0 +1,243 @@
+#pragma once
+// Everything the host can set on the firmware and the firmware keeps across power cycles
+// (time excepted). One field list with its valid range drives three things: the byte layout of
+// the commands that carry a group, the SETTINGS read-back message, and the stored record; so a
+// range is written once and every path that accepts a value checks it.
+#include <cmath>
+#include <cstdint>
+
+#include "protocol/byte_io.hpp"
+
+namespace dss::protocol {
+
+// DESIGN.md §4 "calibration": Table 1's 14 parameters and the reference temperature.
+struct CalibrationSettings {
+  double r_x_rad[3] = {0, 0, 0};
+  double r_y_rad[3] = {0, 0, 0};
+  double dt_s = 0.0;
+  double dphi_rad = 0.0;
+  double scale[2] = {1.0, 1.0};
+  double k_scale_per_c[2] = {0.0, 0.0};
+  double k_zero_rad_per_c[2] = {0.0, 0.0};
+  double t_cal_c = 20.0;
+};
+
+struct EopSettings {
+  double dut1_s = 0.0;
+  double xp_arcsec = 0.0;
+  double yp_arcsec = 0.0;
+  double dx_mas = 0.0;
+  double dy_mas = 0.0;
+};
+
+enum class RefractionModel : std::uint8_t { kRefco = 0, kBennett = 1 };
+
+struct AtmosphereSettings {
+  double pressure_hpa = 0.0;  // 0: no atmosphere, no refraction
+  double temp_c = 10.0;
+  double rh = 0.0;
+  double wavelength_um = 0.55;
+  std::uint8_t refraction_model = 0;  // RefractionModel
+};
+
+struct NoiseSettings {
+  double sigma_star_arcsec = 7.2;
+  double sigma_incl_arcsec = 3.6;
+};
+
+struct MountSettings {
+  double c_sa[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // row-major, maps F_A vectors into F_S
+};
+
+struct DeflectionSettings {
+  double xi_arcsec = 0.0;
+  double eta_arcsec = 0.0;
+};
+
+enum class Pooling : std::uint8_t { kBlock = 0, kSliding = 1 };
+enum class SolverKind : std::uint8_t { kLinear = 0, kUnitNorm = 1 };
+enum class MotionPolicy : std::uint8_t { kFlag = 0, kHold = 1 };
+
+struct BatchSettings {
+  std::uint8_t frames_per_fix = 1;  // N frames pooled into one fix (1: every frame its own fix)
+  std::uint8_t pooling = 0;         // Pooling: disjoint blocks of N, or a sliding window of N
+  std::uint8_t solver = 0;          // SolverKind
+  std::uint8_t motion_policy = 0;   // MotionPolicy: flag (bit 5) or hold fixes while moving
+};
+
+struct LimitSettings {
+  std::uint32_t max_pair_gap_us = 250000;   // tracker/inclinometer gap beyond which: stale
+  double outlier_k_sigma = 4.0;             // star rejected when |residual| > k sigma_predicted
+  double motion_incl_sigma_arcsec = 30.0;   // inclinometer std over the window: moving above
+  double motion_rate_deg_s = 0.05;          // tracker attitude rate: moving above
+  std::uint32_t settle_ms = 2000;           // quiet time after motion before fixes count again
+};
+
+struct Settings {
+  CalibrationSettings calibration;
+  std::uint8_t calibration_set = 0;  // 0 until a calibration is accepted (FIX flag bit 2)
+  EopSettings eop;
+  AtmosphereSettings atmosphere;
+  NoiseSettings noise;
+  MountSettings mount;
+  DeflectionSettings deflection;
+  BatchSettings batch;
+  LimitSettings limits;
+};
+
+// Field lists. V provides f64(double&, lo, hi), u8(std::uint8_t&, lo, hi) and
+// u32(std::uint32_t&, lo, hi); the ranges are inclusive.
+template <class V>
+constexpr void visit_fields(CalibrationSettings& c, V& v) {
+  for (double& r : c.r_x_rad) v.f64(r, -0.2, 0.2);
+  for (double& r : c.r_y_rad) v.f64(r, -0.2, 0.2);
+  v.f64(c.dt_s, -60.0, 60.0);
+  v.f64(c.dphi_rad, -0.01, 0.01);
+  for (double& s : c.scale) v.f64(s, 0.5, 1.5);
+  for (double& k : c.k_scale_per_c) v.f64(k, -0.01, 0.01);
+  for (double& k : c.k_zero_rad_per_c) v.f64(k, -1e-3, 1e-3);
+  v.f64(c.t_cal_c, -60.0, 85.0);
+}
+template <class V>
+constexpr void visit_fields(EopSettings& e, V& v) {
+  v.f64(e.dut1_s, -0.9, 0.9);  // IERS keeps |UT1 - UTC| < 0.9 s
+  v.f64(e.xp_arcsec, -1.0, 1.0);
+  v.f64(e.yp_arcsec, -1.0, 1.0);
+  v.f64(e.dx_mas, -10.0, 10.0);
+  v.f64(e.dy_mas, -10.0, 10.0);
+}
+template <class V>
+constexpr void visit_fields(AtmosphereSettings& a, V& v) {
+  v.f64(a.pressure_hpa, 0.0, 1200.0);
+  v.f64(a.temp_c, -100.0, 60.0);
+  v.f64(a.rh, 0.0, 1.0);
+  v.f64(a.wavelength_um, 0.3, 2.0);
+  v.u8(a.refraction_model, 0, 1);
+}
+template <class V>
+constexpr void visit_fields(NoiseSettings& n, V& v) {
+  v.f64(n.sigma_star_arcsec, 0.01, 600.0);
+  v.f64(n.sigma_incl_arcsec, 0.01, 600.0);
+}
+template <class V>
+constexpr void visit_fields(MountSettings& m, V& v) {
+  for (double& c : m.c_sa) v.f64(c, -1.0, 1.0);
+}
+template <class V>
+constexpr void visit_fields(DeflectionSettings& d, V& v) {
+  v.f64(d.xi_arcsec, -120.0, 120.0);
+  v.f64(d.eta_arcsec, -120.0, 120.0);
+}
+template <class V>
+constexpr void visit_fields(BatchSettings& b, V& v) {
+  v.u8(b.frames_per_fix, 1, 16);
+  v.u8(b.pooling, 0, 1);
+  v.u8(b.solver, 0, 1);
+  v.u8(b.motion_policy, 0, 1);
+}
+template <class V>
+constexpr void visit_fields(LimitSettings& l, V& v) {
+  v.u32(l.max_pair_gap_us, 1000, 2000000);
+  v.f64(l.outlier_k_sigma, 2.0, 20.0);
+  v.f64(l.motion_incl_sigma_arcsec, 0.1, 3600.0);
+  v.f64(l.motion_rate_deg_s, 0.001, 90.0);
+  v.u32(l.settle_ms, 0, 60000);
+}
+template <class V>
+constexpr void visit_fields(Settings& s, V& v) {
+  visit_fields(s.calibration, v);
+  v.u8(s.calibration_set, 0, 1);
+  visit_fields(s.eop, v);
+  visit_fields(s.atmosphere, v);
+  visit_fields(s.noise, v);
+  visit_fields(s.mount, v);
+  visit_fields(s.deflection, v);
+  visit_fields(s.batch, v);
+  visit_fields(s.limits, v);
+}
+
+// Serialises fields in list order (little-endian, f64 as IEEE 754 binary64).
+class FieldWriter {
+ public:
+  explicit FieldWriter(ByteWriter& w) : w_(w) {}
+  void f64(double& x, double, double) { w_.f64(x); }
+  void u8(std::uint8_t& x, std::uint8_t, std::uint8_t) { w_.u8(x); }
+  void u32(std::uint32_t& x, std::uint32_t, std::uint32_t) { w_.u32(x); }
+
+ private:
+  ByteWriter& w_;
+};
+
+// Reads fields in list order and range-checks each; remembers the first failing field (its
+// 0-based index in the list) and whether it was non-finite or out of range.
+class FieldReader {
+ public:
+  explicit FieldReader(ByteReader& r) : r_(r) {}
+  void f64(double& x, double lo, double hi) {
+    const double v = r_.f64();
+    if (!std::isfinite(v)) note(kNotFinite);
+    else if (v < lo || v > hi) note(kOutOfRange);
+    x = v;
+    ++index_;
+  }
+  void u8(std::uint8_t& x, std::uint8_t lo, std::uint8_t hi) {
+    const std::uint8_t v = r_.u8();
+    if (v < lo || v > hi) note(kOutOfRange);
+    x = v;
+    ++index_;
+  }
+  void u32(std::uint32_t& x, std::uint32_t lo, std::uint32_t hi) {
+    const std::uint32_t v = r_.u32();
+    if (v < lo || v > hi) note(kOutOfRange);
+    x = v;
+    ++index_;
+  }
+
+  enum Problem : std::uint8_t { kFine = 0, kOutOfRange, kNotFinite };
+  Problem problem() const { return problem_; }
+  int bad_field() const { return bad_field_; }  // -1 when every field was fine
+
+ private:
+  void note(Problem p) {
+    if (problem_ == kFine && r_.ok()) {
+      problem_ = p;
+      bad_field_ = index_;
+    }
+  }
+  ByteReader& r_;
+  int index_ = 0;
+  int bad_field_ = -1;
+  Problem problem_ = kFine;
+};
+
+// Counts the fields and bytes of a group (for documentation, tests and buffer sizes).
+class FieldCounter {
+ public:
+  constexpr void f64(double&, double, double) { ++fields, bytes += 8; }
+  constexpr void u8(std::uint8_t&, std::uint8_t, std::uint8_t) { ++fields, bytes += 1; }
+  constexpr void u32(std::uint32_t&, std::uint32_t, std::uint32_t) { ++fields, bytes += 4; }
+  int fields = 0;
+  int bytes = 0;
+};
+
+template <class Group>
+constexpr int encoded_size() {
+  Group g{};
+  FieldCounter c;
+  visit_fields(g, c);
+  return c.bytes;
+}
+
+// C_SA must be a proper rotation: C C^T = I to 1e-6 and det C > 0.
+bool is_rotation(const MountSettings& m);
+
+// Every field in range and C_SA a rotation (settings from storage are checked like commands).
+bool settings_valid(const Settings& s);
+
+// Serialises all settings (the SETTINGS message payload and the stored record's body).
+// Returns the byte count, 0 when `capacity` is too small.
+std::size_t write_settings(const Settings& s, std::uint8_t* out, std::size_t capacity);
+// Parses and checks; `out` untouched unless the bytes are exactly a valid settings record.
+bool read_settings(const std::uint8_t* data, std::size_t n, Settings& out);
+
+}  // namespace dss::protocol

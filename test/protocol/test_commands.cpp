@@ -1,0 +1,167 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <vector>
+
+#include "protocol/commands.hpp"
+#include "protocol/crc32c.hpp"
+
+using namespace dss::protocol;
+using Bytes = std::vector<std::uint8_t>;
+
+namespace {
+
+Frame frame_of(std::uint8_t id, const Bytes& payload) {
+  Frame f;
+  f.message_id = id;
+  f.sequence = 1;
+  f.payload = payload.data();
+  f.payload_size = payload.size();
+  return f;
+}
+
+template <class Group>
+Bytes payload_of(const Group& g) {
+  Bytes b(512);
+  b.resize(encode_group(g, b.data(), b.size()));
+  return b;
+}
+
+Bytes bytes_of(const Settings& s) {
+  Bytes b(512);
+  b.resize(write_settings(s, b.data(), b.size()));
+  return b;
+}
+
+}  // namespace
+
+TEST(Commands, CalibrationCarriesThe14ParametersAndTcal) {
+  EXPECT_EQ(encoded_size<CalibrationSettings>(), 15 * 8);
+  CalibrationSettings c;
+  c.r_x_rad[1] = 1e-4;
+  c.dt_s = 0.3;
+  c.dphi_rad = -2e-5;
+  c.scale[1] = 1.001;
+  c.k_zero_rad_per_c[0] = 1e-6;
+  c.t_cal_c = 22.5;
+  const Settings current;
+  Settings next;
+  const Bytes p = payload_of(c);
+  const CommandOutcome o = apply_command(frame_of(kCmdSetCalibration, p), current, next);
+  ASSERT_EQ(o.reason, NakReason::kNone);
+  EXPECT_TRUE(o.settings_changed);
+  EXPECT_EQ(next.calibration.r_x_rad[1], 1e-4);
+  EXPECT_EQ(next.calibration.dt_s, 0.3);
+  EXPECT_EQ(next.calibration.scale[1], 1.001);
+  EXPECT_EQ(next.calibration.t_cal_c, 22.5);
+  EXPECT_EQ(next.calibration_set, 1);
+  EXPECT_EQ(current.calibration_set, 0);
+}
+
+TEST(Commands, EveryOutOfRangeOrNonFiniteFieldIsRefusedAndChangesNothing) {
+  // Walk every f64 field of the calibration: too big, NaN and Inf each refused with its index.
+  const Settings current;
+  const Bytes before = bytes_of(current);
+  for (int field = 0; field < 15; ++field) {
+    for (double bad : {1e9, -1e9, std::numeric_limits<double>::quiet_NaN(),
+                       std::numeric_limits<double>::infinity()}) {
+      Bytes p = payload_of(CalibrationSettings{});
+      std::memcpy(p.data() + 8 * field, &bad, 8);
+      Settings next = current;
+      next.calibration.t_cal_c = -1.0;  // a sentinel that must survive a refusal
+      const CommandOutcome o = apply_command(frame_of(kCmdSetCalibration, p), current, next);
+      EXPECT_EQ(o.reason, std::isfinite(bad) ? NakReason::kOutOfRange : NakReason::kNotFinite);
+      EXPECT_EQ(o.field, field);
+      EXPECT_FALSE(o.settings_changed);
+      EXPECT_EQ(next.calibration.t_cal_c, -1.0);
+    }
+  }
+  EXPECT_EQ(bytes_of(current), before);
+}
+
+TEST(Commands, RangesOfOtherGroups) {
+  const Settings current;
+  Settings next;
+  EopSettings e;
+  e.dut1_s = 0.95;  // |UT1-UTC| stays below 0.9 s
+  EXPECT_EQ(apply_command(frame_of(kCmdSetEop, payload_of(e)), current, next).reason,
+            NakReason::kOutOfRange);
+  e.dut1_s = -0.3;
+  EXPECT_EQ(apply_command(frame_of(kCmdSetEop, payload_of(e)), current, next).reason,
+            NakReason::kNone);
+  EXPECT_EQ(next.eop.dut1_s, -0.3);
+
+  BatchSettings b;
+  b.frames_per_fix = 17;
+  EXPECT_EQ(apply_command(frame_of(kCmdSetBatch, payload_of(b)), current, next).reason,
+            NakReason::kOutOfRange);
+  b.frames_per_fix = 0;
+  EXPECT_EQ(apply_command(frame_of(kCmdSetBatch, payload_of(b)), current, next).field, 0);
+  b = BatchSettings{4, 1, 1, 1};
+  ASSERT_EQ(apply_command(frame_of(kCmdSetBatch, payload_of(b)), current, next).reason,
+            NakReason::kNone);
+  EXPECT_EQ(next.batch.frames_per_fix, 4);
+
+  AtmosphereSettings a;
+  a.rh = 1.2;
+  const CommandOutcome oa = apply_command(frame_of(kCmdSetAtmosphere, payload_of(a)), current, next);
+  EXPECT_EQ(oa.reason, NakReason::kOutOfRange);
+  EXPECT_EQ(oa.field, 2);
+}
+
+TEST(Commands, MountMustBeARotation) {
+  const Settings current;
+  Settings next;
+  MountSettings m;
+  m.c_sa[0] = -1.0;  // a reflection: every entry in range, det = -1
+  EXPECT_EQ(apply_command(frame_of(kCmdSetMount, payload_of(m)), current, next).reason,
+            NakReason::kInconsistent);
+  MountSettings r{{0, -1, 0, 1, 0, 0, 0, 0, 1}};  // 90 deg about z
+  EXPECT_EQ(apply_command(frame_of(kCmdSetMount, payload_of(r)), current, next).reason,
+            NakReason::kNone);
+  EXPECT_EQ(next.mount.c_sa[1], -1.0);
+}
+
+TEST(Commands, LengthUnknownIdAndTime) {
+  const Settings current;
+  Settings next;
+  Bytes p = payload_of(EopSettings{});
+  p.pop_back();
+  EXPECT_EQ(apply_command(frame_of(kCmdSetEop, p), current, next).reason, NakReason::kBadLength);
+  EXPECT_EQ(apply_command(frame_of(0x1A, {}), current, next).reason, NakReason::kUnknownCommand);
+  EXPECT_EQ(apply_command(frame_of(kCmdGetSettings, {1}), current, next).reason,
+            NakReason::kBadLength);
+  EXPECT_TRUE(apply_command(frame_of(kCmdGetSettings, {}), current, next).send_settings);
+
+  Bytes t(8);
+  encode_set_time(1622520720250000, t.data(), t.size());
+  const CommandOutcome ot = apply_command(frame_of(kCmdSetTime, t), current, next);
+  EXPECT_EQ(ot.reason, NakReason::kNone);
+  EXPECT_TRUE(ot.time_set);
+  EXPECT_FALSE(ot.settings_changed);
+  EXPECT_EQ(ot.t_utc_us, 1622520720250000);
+  encode_set_time(0, t.data(), t.size());  // 1970: a clock that was never set
+  EXPECT_EQ(apply_command(frame_of(kCmdSetTime, t), current, next).reason,
+            NakReason::kOutOfRange);
+}
+
+TEST(Settings, RecordRoundTripsAndIsChecked) {
+  Settings s;
+  s.noise.sigma_star_arcsec = 5.0;
+  s.limits.settle_ms = 500;
+  const Bytes b = bytes_of(s);
+  EXPECT_EQ(b.size(), static_cast<std::size_t>(encoded_size<Settings>()));
+  EXPECT_LE(b.size(), kMaxPayload);
+  Settings back;
+  ASSERT_TRUE(read_settings(b.data(), b.size(), back));
+  EXPECT_EQ(bytes_of(back), b);
+  EXPECT_TRUE(settings_valid(back));
+  Bytes bad = b;
+  bad.pop_back();
+  EXPECT_FALSE(read_settings(bad.data(), bad.size(), back));
+  back.noise.sigma_star_arcsec = -1.0;
+  EXPECT_FALSE(settings_valid(back));
+  EXPECT_TRUE(settings_valid(Settings{}));
+}
