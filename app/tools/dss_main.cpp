@@ -15,6 +15,8 @@ struct Subcommand {
 constexpr Subcommand kSubcommands[] = {
     {"demo", "solve simulated frames at a random site and compare with the truth",
      dss::tools::run_demo},
+    {"decode", "decode the firmware's frame stream (FILE or -) into fix and status lines",
+     dss::tools::run_decode},
 };
 
 void usage(std::FILE* out) {

@@ -147,6 +147,18 @@ TEST(Commands, LengthUnknownIdAndTime) {
             NakReason::kOutOfRange);
 }
 
+TEST(Settings, GroupSizesAreThoseOfProtocolMd) {
+  EXPECT_EQ(encoded_size<CalibrationSettings>(), 120);
+  EXPECT_EQ(encoded_size<EopSettings>(), 40);
+  EXPECT_EQ(encoded_size<AtmosphereSettings>(), 33);
+  EXPECT_EQ(encoded_size<BatchSettings>(), 4);
+  EXPECT_EQ(encoded_size<NoiseSettings>(), 16);
+  EXPECT_EQ(encoded_size<MountSettings>(), 72);
+  EXPECT_EQ(encoded_size<LimitSettings>(), 32);
+  EXPECT_EQ(encoded_size<DeflectionSettings>(), 16);
+  EXPECT_EQ(encoded_size<Settings>(), 334);
+}
+
 TEST(Settings, RecordRoundTripsAndIsChecked) {
   Settings s;
   s.noise.sigma_star_arcsec = 5.0;

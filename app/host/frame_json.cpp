@@ -1,0 +1,240 @@
+#include "host/frame_json.hpp"
+
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+
+#include "host/fix_record.hpp"
+
+namespace dss::host {
+
+namespace {
+
+constexpr double kDegPerRad = 57.295779513082320876798;
+constexpr double kArcsecPerRad = kDegPerRad * 3600.0;
+
+// Days since 1970-01-01 to the proleptic Gregorian date (H. Hinnant's civil_from_days).
+void civil_from_days(std::int64_t z, int& y, unsigned& m, unsigned& d) {
+  z += 719468;
+  const std::int64_t era = (z >= 0 ? z : z - 146096) / 146097;
+  const auto doe = static_cast<unsigned>(z - era * 146097);
+  const unsigned yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+  const unsigned doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+  const unsigned mp = (5 * doy + 2) / 153;
+  d = doy - (153 * mp + 2) / 5 + 1;
+  m = mp < 10 ? mp + 3 : mp - 9;
+  y = static_cast<int>(static_cast<std::int64_t>(yoe) + era * 400 + (m <= 2 ? 1 : 0));
+}
+
+std::string fix_error(const protocol::FixMessage& m) {
+  if (m.flags & protocol::kFixIllConditioned) return "ill-conditioned star geometry";
+  if (m.n_stars < 3) return "fewer than 3 stars";
+  if (m.flags & protocol::kFixStale) return "stale sensor data";
+  return "no solution";
+}
+
+nlohmann::ordered_json health_json(const protocol::SensorHealth& h) {
+  nlohmann::ordered_json j;
+  j["state"] = protocol::to_string(h.state);
+  nlohmann::ordered_json c = nlohmann::ordered_json::array();
+  for (std::uint8_t i = 0; i < h.n_counters; ++i) c.push_back(h.counters[i]);
+  j["counters"] = c;
+  return j;
+}
+
+}  // namespace
+
+std::string format_utc_us(std::int64_t t_utc_us) {
+  std::int64_t days = t_utc_us / 86400000000LL;
+  std::int64_t rem = t_utc_us % 86400000000LL;
+  if (rem < 0) {
+    rem += 86400000000LL;
+    --days;
+  }
+  int y;
+  unsigned mo, d;
+  civil_from_days(days, y, mo, d);
+  const auto us = static_cast<long long>(rem % 1000000);
+  const auto s = static_cast<long long>(rem / 1000000);
+  char buf[48];
+  if (us % 1000 == 0) {
+    std::snprintf(buf, sizeof buf, "%04d-%02u-%02uT%02lld:%02lld:%02lld.%03lldZ", y, mo, d, s / 3600,
+                  (s / 60) % 60, s % 60, us / 1000);
+  } else {
+    std::snprintf(buf, sizeof buf, "%04d-%02u-%02uT%02lld:%02lld:%02lld.%06lldZ", y, mo, d,
+                  s / 3600, (s / 60) % 60, s % 60, us);
+  }
+  return buf;
+}
+
+nlohmann::ordered_json fix_to_json(const protocol::FixMessage& m, std::uint16_t sequence) {
+  FixRecord r;
+  if (m.t_utc_us != 0) r.t = format_utc_us(m.t_utc_us);
+  r.valid = (m.flags & protocol::kFixValid) != 0;
+  if (!r.valid) r.error = fix_error(m);
+  r.lat_deg = m.lat_rad * kDegPerRad;
+  r.lon_deg = m.lon_rad * kDegPerRad;
+  r.sigma_geo_m = m.sigma_geo_m;
+  r.cov_north_east_m2[0][0] = m.cov_nn_m2;
+  r.cov_north_east_m2[0][1] = r.cov_north_east_m2[1][0] = m.cov_ne_m2;
+  r.cov_north_east_m2[1][1] = m.cov_ee_m2;
+  r.n_stars = m.n_stars;
+  r.n_frames = m.n_frames;
+  r.rms_residual_arcsec = m.rms_residual_arcsec;
+  nlohmann::ordered_json j;
+  j["type"] = "fix";
+  j.update(to_json(r));
+  j["seq"] = sequence;
+  j["flags"] = m.flags;
+  j["outliers_rejected"] = (m.flags & protocol::kFixOutliersRejected) != 0;
+  j["default_calibration"] = (m.flags & protocol::kFixDefaultCalibration) != 0;
+  j["ill_conditioned"] = (m.flags & protocol::kFixIllConditioned) != 0;
+  j["stale"] = (m.flags & protocol::kFixStale) != 0;
+  j["moving"] = (m.flags & protocol::kFixMoving) != 0;
+  if (!r.valid) j["n_stars"] = m.n_stars;
+  return j;
+}
+
+nlohmann::ordered_json status_to_json(const protocol::StatusMessage& m, std::uint16_t sequence) {
+  using namespace protocol;
+  nlohmann::ordered_json j;
+  j["type"] = "status";
+  j["seq"] = sequence;
+  if (m.flags & kStatusTimeSet) j["t"] = format_utc_us(m.t_utc_us);
+  j["uptime_s"] = static_cast<double>(m.uptime_us) * 1e-6;
+  j["time_set"] = (m.flags & kStatusTimeSet) != 0;
+  j["default_calibration"] = (m.flags & kStatusDefaultCalibration) != 0;
+  j["settings_from_storage"] = (m.flags & kStatusSettingsFromStorage) != 0;
+  j["storage_fault"] = (m.flags & kStatusStorageFault) != 0;
+  j["moving"] = (m.flags & kStatusMoving) != 0;
+  j["settling"] = (m.flags & kStatusSettling) != 0;
+  j["settings_sequence"] = m.settings_sequence;
+  j["settings_crc"] = m.settings_crc;
+  j["last_error"] = {{"source", to_string(static_cast<ErrorSource>(m.last_error_source))},
+                     {"code", m.last_error_code},
+                     {"uptime_ms", m.last_error_uptime_ms}};
+  j["loop_count"] = m.loop_count;
+  j["loop_max_us"] = m.loop_max_us;
+  j["fixes_sent"] = m.fixes_sent;
+  j["fixes_invalid"] = m.fixes_invalid;
+  j["fixes_held"] = m.fixes_held;
+  j["fixes_stale"] = m.fixes_stale;
+  j["outliers_rejected"] = m.outliers_rejected;
+  j["commands_ok"] = m.commands_ok;
+  j["commands_nak"] = m.commands_nak;
+  j["link_bad_frames"] = m.link_bad_frames;
+  j["link_tx_dropped"] = m.link_tx_dropped;
+  j["stack_free_bytes"] = m.stack_free_bytes;
+  j["tracker"] = health_json(m.tracker);
+  j["inclinometer"] = health_json(m.inclinometer);
+  return j;
+}
+
+nlohmann::ordered_json settings_to_json(const protocol::Settings& s) {
+  const auto& c = s.calibration;
+  nlohmann::ordered_json j;
+  j["type"] = "settings";
+  j["calibration"] = {{"r_x", {c.r_x_rad[0], c.r_x_rad[1], c.r_x_rad[2]}},
+                      {"r_y", {c.r_y_rad[0], c.r_y_rad[1], c.r_y_rad[2]}},
+                      {"dt_s", c.dt_s},
+                      {"dphi_rad", c.dphi_rad},
+                      {"S", {c.scale[0], c.scale[1]}},
+                      {"K_S", {c.k_scale_per_c[0], c.k_scale_per_c[1]}},
+                      {"K_Z", {c.k_zero_rad_per_c[0], c.k_zero_rad_per_c[1]}},
+                      {"T_cal_c", c.t_cal_c}};
+  j["calibration_set"] = s.calibration_set != 0;
+  j["eop"] = {{"dut1_s", s.eop.dut1_s}, {"xp_arcsec", s.eop.xp_arcsec},
+              {"yp_arcsec", s.eop.yp_arcsec}, {"dx_mas", s.eop.dx_mas}, {"dy_mas", s.eop.dy_mas}};
+  j["atmosphere"] = {{"pressure_hpa", s.atmosphere.pressure_hpa},
+                     {"temp_c", s.atmosphere.temp_c},
+                     {"rh", s.atmosphere.rh},
+                     {"wavelength_um", s.atmosphere.wavelength_um},
+                     {"refraction", s.atmosphere.refraction_model ? "bennett" : "refco"}};
+  j["noise"] = {{"sigma_star_arcsec", s.noise.sigma_star_arcsec},
+                {"sigma_incl_arcsec", s.noise.sigma_incl_arcsec}};
+  const double* m = s.mount.c_sa;
+  j["c_sa"] = {{m[0], m[1], m[2]}, {m[3], m[4], m[5]}, {m[6], m[7], m[8]}};
+  j["deflection"] = {{"xi_arcsec", s.deflection.xi_arcsec}, {"eta_arcsec", s.deflection.eta_arcsec}};
+  j["batch"] = {{"frames_per_fix", s.batch.frames_per_fix},
+                {"pooling", s.batch.pooling ? "sliding" : "block"},
+                {"solver", s.batch.solver ? "unit_norm" : "linear"},
+                {"motion_policy", s.batch.motion_policy ? "hold" : "flag"}};
+  j["limits"] = {{"max_pair_gap_us", s.limits.max_pair_gap_us},
+                 {"outlier_k_sigma", s.limits.outlier_k_sigma},
+                 {"motion_incl_sigma_arcsec", s.limits.motion_incl_sigma_arcsec},
+                 {"motion_rate_deg_s", s.limits.motion_rate_deg_s},
+                 {"settle_ms", s.limits.settle_ms}};
+  return j;
+}
+
+void FrameStreamDecoder::push(const std::uint8_t* data, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i, ++offset_) {
+    const protocol::RxEvent e = rx_.push(data[i]);
+    if (e == protocol::RxEvent::kFrame) {
+      handle(rx_.frame());
+    } else if (e == protocol::RxEvent::kError && on_error_) {
+      on_error_(offset_, protocol::to_string(rx_.error()));
+    }
+  }
+}
+
+void FrameStreamDecoder::handle(const protocol::Frame& f) {
+  using namespace protocol;
+  auto bad = [&](const char* what) {
+    ++counts_.bad_payloads;
+    if (on_error_) on_error_(offset_, std::string("bad ") + what + " payload");
+  };
+  switch (f.message_id) {
+    case kMsgFix: {
+      FixMessage m;
+      if (!decode_fix(f.payload, f.payload_size, m)) return bad("FIX");
+      ++counts_.fixes;
+      on_line_(fix_to_json(m, f.sequence));
+      return;
+    }
+    case kMsgStatus: {
+      StatusMessage m;
+      if (!decode_status(f.payload, f.payload_size, m)) return bad("STATUS");
+      ++counts_.statuses;
+      on_line_(status_to_json(m, f.sequence));
+      return;
+    }
+    case kMsgAck: {
+      AckMessage m;
+      if (!decode_ack(f.payload, f.payload_size, m)) return bad("ACK");
+      ++counts_.acks;
+      on_line_(nlohmann::ordered_json{{"type", "ack"}, {"seq", f.sequence},
+                                      {"command", m.command_id},
+                                      {"command_seq", m.command_sequence},
+                                      {"settings_crc", m.settings_crc}});
+      return;
+    }
+    case kMsgNak: {
+      NakMessage m;
+      if (!decode_nak(f.payload, f.payload_size, m)) return bad("NAK");
+      ++counts_.naks;
+      nlohmann::ordered_json j{{"type", "nak"},
+                               {"seq", f.sequence},
+                               {"command", m.command_id},
+                               {"command_seq", m.command_sequence},
+                               {"reason", to_string(static_cast<NakReason>(m.reason))}};
+      if (m.field != 0xFF) j["field"] = m.field;
+      on_line_(j);
+      return;
+    }
+    case kMsgSettings: {
+      Settings s;
+      if (!read_settings(f.payload, f.payload_size, s)) return bad("SETTINGS");
+      ++counts_.settings;
+      nlohmann::ordered_json j = settings_to_json(s);
+      j["seq"] = f.sequence;
+      on_line_(j);
+      return;
+    }
+    default:
+      ++counts_.unknown_ids;  // a receiver skips ids it does not know
+      return;
+  }
+}
+
+}  // namespace dss::host

@@ -1,0 +1,55 @@
+#pragma once
+// Host side of the frame protocol: a byte stream of frames (app/protocol/PROTOCOL.md) to JSON
+// lines. FIX becomes the fix line of DESIGN.md §4 with "type": "fix"; STATUS a "type": "status"
+// line; ACK, NAK and SETTINGS "ack", "nak" and "settings" lines. Bad frames and unknown ids are
+// counted (and each bad frame is reported through the error callback with its byte offset).
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "protocol/frame.hpp"
+#include "protocol/messages.hpp"
+#include "protocol/settings.hpp"
+
+namespace dss::host {
+
+// ISO 8601 UTC with Z: milliseconds when the microseconds are a whole number of them, else µs.
+std::string format_utc_us(std::int64_t t_utc_us);
+
+nlohmann::ordered_json fix_to_json(const protocol::FixMessage& m, std::uint16_t sequence);
+nlohmann::ordered_json status_to_json(const protocol::StatusMessage& m, std::uint16_t sequence);
+nlohmann::ordered_json settings_to_json(const protocol::Settings& s);
+
+struct DecodeCounts {
+  std::uint64_t fixes = 0, statuses = 0, acks = 0, naks = 0, settings = 0;
+  std::uint64_t unknown_ids = 0;    // good frames whose id this decoder does not know (skipped)
+  std::uint64_t bad_payloads = 0;   // good frames of a known id with a payload of the wrong size
+};
+
+class FrameStreamDecoder {
+ public:
+  using LineFn = std::function<void(const nlohmann::ordered_json&)>;
+  using ErrorFn = std::function<void(std::uint64_t byte_offset, const std::string& what)>;
+
+  FrameStreamDecoder(LineFn on_line, ErrorFn on_error)
+      : on_line_(std::move(on_line)), on_error_(std::move(on_error)) {}
+
+  void push(const std::uint8_t* data, std::size_t n);
+
+  const DecodeCounts& counts() const { return counts_; }
+  const protocol::FrameCounters& frame_counters() const { return rx_.counters(); }
+  std::uint64_t bad_frames() const { return rx_.counters().bad_total() + counts_.bad_payloads; }
+
+ private:
+  void handle(const protocol::Frame& f);
+  protocol::FrameReceiver rx_;
+  LineFn on_line_;
+  ErrorFn on_error_;
+  DecodeCounts counts_;
+  std::uint64_t offset_ = 0;
+};
+
+}  // namespace dss::host

@@ -1,0 +1,101 @@
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "host/frame_json.hpp"
+#include "protocol/frame.hpp"
+#include "protocol/messages.hpp"
+
+using namespace dss;
+using namespace dss::protocol;
+using Bytes = std::vector<std::uint8_t>;
+
+namespace {
+
+void append_frame(Bytes& stream, std::uint8_t id, std::uint16_t seq, const std::uint8_t* p,
+                  std::size_t n) {
+  std::uint8_t w[kMaxWireSize];
+  const std::size_t k = encode_frame(id, seq, p, n, w, sizeof w);
+  ASSERT_GT(k, 0u);
+  stream.insert(stream.end(), w, w + k);
+}
+
+FixMessage sample_fix() {
+  FixMessage m;
+  m.t_utc_us = 1622520720250000;
+  m.lat_rad = 43.6577 / 57.295779513082320876798;
+  m.lon_rad = -79.3788 / 57.295779513082320876798;
+  m.cov_nn_m2 = 30000.0f;
+  m.cov_ne_m2 = 120.0f;
+  m.cov_ee_m2 = 15000.0f;
+  m.sigma_geo_m = 212.5f;
+  m.rms_residual_arcsec = 6.0f;
+  m.n_stars = 10;
+  m.n_frames = 1;
+  m.flags = kFixValid | kFixOutliersRejected;
+  return m;
+}
+
+}  // namespace
+
+TEST(FormatUtc, MatchesTheCalendar) {
+  // References from Python's datetime.fromtimestamp(t, timezone.utc).
+  EXPECT_EQ(host::format_utc_us(1622520720250000), "2021-06-01T04:12:00.250Z");
+  EXPECT_EQ(host::format_utc_us(0), "1970-01-01T00:00:00.000Z");
+  EXPECT_EQ(host::format_utc_us(951782400000000), "2000-02-29T00:00:00.000Z");
+  EXPECT_EQ(host::format_utc_us(4102444799999999), "2099-12-31T23:59:59.999999Z");
+  EXPECT_EQ(host::format_utc_us(-1000000), "1969-12-31T23:59:59.000Z");
+}
+
+TEST(FrameStreamDecoder, FixStatusUnknownAndBadFrames) {
+  Bytes stream;
+  std::uint8_t p[kMaxPayload];
+  std::size_t n = encode_fix(sample_fix(), p, sizeof p);
+  append_frame(stream, kMsgFix, 1, p, n);
+  const std::size_t corrupt_at = stream.size() + 5;
+  append_frame(stream, kMsgFix, 2, p, n);
+  stream[corrupt_at] ^= 0x10;                   // CRC failure
+  append_frame(stream, 0x7E, 3, p, 4);          // unknown id: skipped
+  append_frame(stream, kMsgFix, 4, p, n - 1);   // wrong size: bad payload
+  StatusMessage s;
+  s.flags = kStatusTimeSet;
+  s.t_utc_us = 1622520720000000;
+  s.tracker.state = SensorState::kStale;
+  s.tracker.n_counters = 2;
+  s.tracker.counters[1] = 9;
+  n = encode_status(s, p, sizeof p);
+  append_frame(stream, kMsgStatus, 5, p, n);
+  FixMessage bad = sample_fix();
+  bad.flags = kFixIllConditioned;
+  n = encode_fix(bad, p, sizeof p);
+  append_frame(stream, kMsgFix, 6, p, n);
+
+  std::vector<nlohmann::ordered_json> lines;
+  std::vector<std::string> errors;
+  host::FrameStreamDecoder d([&](const nlohmann::ordered_json& j) { lines.push_back(j); },
+                             [&](std::uint64_t, const std::string& e) { errors.push_back(e); });
+  d.push(stream.data(), stream.size());
+  ASSERT_EQ(lines.size(), 3u);
+  const auto& f = lines[0];
+  EXPECT_EQ(f["type"], "fix");
+  EXPECT_EQ(f["t"], "2021-06-01T04:12:00.250Z");
+  EXPECT_NEAR(f["lat_deg"].get<double>(), 43.6577, 1e-12);
+  EXPECT_NEAR(f["lon_deg"].get<double>(), -79.3788, 1e-12);
+  EXPECT_EQ(f["sigma_geo_m"], 212.5);
+  EXPECT_EQ(f["cov_north_east_m2"][0][1], 120.0);
+  EXPECT_EQ(f["cov_north_east_m2"][1][0], 120.0);
+  EXPECT_EQ(f["n_stars"], 10);
+  EXPECT_EQ(f["n_frames"], 1);
+  EXPECT_EQ(f["rms_residual_arcsec"], 6.0);
+  EXPECT_EQ(f["valid"], true);
+  EXPECT_EQ(f["outliers_rejected"], true);
+  EXPECT_EQ(lines[1]["type"], "status");
+  EXPECT_EQ(lines[1]["t"], "2021-06-01T04:12:00.000Z");
+  EXPECT_EQ(lines[1]["tracker"]["state"], "stale");
+  EXPECT_EQ(lines[1]["tracker"]["counters"][1], 9);
+  EXPECT_EQ(lines[2]["valid"], false);
+  EXPECT_EQ(lines[2]["error"], "ill-conditioned star geometry");
+  EXPECT_EQ(d.counts().unknown_ids, 1u);
+  EXPECT_EQ(d.bad_frames(), 2u);
+  EXPECT_EQ(errors.size(), 2u);
+}
