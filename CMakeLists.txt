@@ -11,6 +11,10 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(DSS_BUILD_TESTS "Build the unit tests, benchmarks and host tools" ON)
 option(DSS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# Host tools and benchmarks need the build machine's libraries; a cross build of the unit tests
+# (aarch64-linux preset) turns them off, and builds GoogleTest from Debian's sources for the target.
+option(DSS_HOST_TOOLS "Build the host tools and benchmarks" ON)
+option(DSS_GTEST_FROM_SOURCE "Build GoogleTest from /usr/src/googletest for the target" OFF)
 
 if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
   set(DSS_TARGET_MCU ON)

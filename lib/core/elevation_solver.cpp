@@ -101,14 +101,23 @@ Status solve_gravity_unit_norm(const StarBatch& batch, const SolveOptions& optio
   const double b_norm = b.norm();
   Vec3 g;
   double lagrange;
-  // Hard case: c_0 ~ 0 and the other components alone give |g| < 1 at L = d_0.
-  const double q_rest = (gap(1) > 0 ? c(1) * c(1) / (gap(1) * gap(1)) : 0.0) +
-                        (gap(2) > 0 ? c(2) * c(2) / (gap(2) * gap(2)) : 0.0);
-  if (std::fabs(c(0)) <= 1e-14 * b_norm && q_rest < 1.0 && gap(1) > 0.0) {
+  // Hard case: c_0 ~ 0 and the other components alone give |g| < 1 at L = d_0. An eigenvalue
+  // equal to d_0 (to rounding: which side of zero its gap lands on differs between FPUs) belongs
+  // to the same minimising eigenspace and must carry no component of b either.
+  const double tiny_gap = 1e-12 * std::fabs(d(2));
+  const double tiny_c = 1e-14 * b_norm;
+  double q_rest = 0.0;
+  bool degenerate_ok = true;
+  for (int i = 1; i < 3; ++i) {
+    if (gap(i) > tiny_gap) q_rest += c(i) * c(i) / (gap(i) * gap(i));
+    else if (std::fabs(c(i)) > tiny_c) degenerate_ok = false;
+  }
+  if (std::fabs(c(0)) <= tiny_c && q_rest < 1.0 && degenerate_ok) {
     lagrange = d(0);
     g = std::sqrt(1.0 - q_rest) * v.col(0);
-    g += (c(1) / gap(1)) * v.col(1);
-    g += (c(2) / gap(2)) * v.col(2);
+    for (int i = 1; i < 3; ++i) {
+      if (gap(i) > tiny_gap) g += (c(i) / gap(i)) * v.col(i);
+    }
   } else {
     double lo = std::fabs(c(0)), hi = b_norm;
     double t = std::fmin(hi, std::fmax(lo, d(0)));  // L = 0 is the noise-free answer
