@@ -17,6 +17,8 @@ constexpr Subcommand kSubcommands[] = {
      dss::tools::run_demo},
     {"montecarlo", "Monte Carlo of fix error vs the covariance model (paper Fig. 7-10), CSV out",
      dss::tools::run_montecarlo},
+    {"decode", "decode the firmware's frame stream (FILE or -) into fix and status lines",
+     dss::tools::run_decode},
 };
 
 void usage(std::FILE* out) {
