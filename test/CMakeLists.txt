@@ -4,5 +4,6 @@ include(GoogleTest)
 
 # Each area adds its own test executable(s) in its folder.
 add_subdirectory(core)
+add_subdirectory(calib)
 add_subdirectory(bench)
 add_subdirectory(firmware)
