@@ -1,0 +1,97 @@
+#include "calib/result_json.hpp"
+
+namespace dss::calib {
+
+using nlohmann::ordered_json;
+
+namespace {
+
+ordered_json object_from(const std::array<double, kNumParams>& v, double t_cal_c) {
+  ordered_json j;
+  j["r_x"] = {v[kRx1], v[kRx2], v[kRx3]};
+  j["r_y"] = {v[kRy1], v[kRy2], v[kRy3]};
+  j["dt_s"] = v[kDt];
+  j["dphi_rad"] = v[kDphi];
+  j["S"] = {v[kSx], v[kSy]};
+  j["K_S"] = {v[kKSx], v[kKSy]};
+  j["K_Z"] = {v[kKZx], v[kKZy]};
+  j["T_cal_c"] = t_cal_c;
+  return j;
+}
+
+}  // namespace
+
+ordered_json calibration_to_json(const CalibrationParams& p) { return object_from(p.x, p.t_cal_c); }
+
+ordered_json sigma_to_json(const std::array<double, kNumParams>& sigma) {
+  return object_from(sigma, 0.0);
+}
+
+ordered_json metrics_to_json(const MetricsSummary& m) {
+  ordered_json j;
+  j["rms_residual_arcsec"] = m.rms_residual_arcsec;
+  j["sigma_w_m"] = m.sigma_w_m;
+  j["sigma_b_m"] = m.sigma_b_m;
+  j["sigma_T_m"] = m.sigma_t_m;
+  j["predicted_sigma_T_m"] = m.predicted_sigma_t_m;
+  j["n_fixes"] = m.n_fixes;
+  j["n_orientations"] = m.n_orientations;
+  j["n_failed_fixes"] = m.n_failed_fixes;
+  return j;
+}
+
+ordered_json result_to_json(const CalibrationResult& r) {
+  ordered_json j;
+  j["calibration"] = calibration_to_json(r.fitted);
+  j["sigma"] = sigma_to_json(r.sigma);
+  j["metrics"]["before"] = metrics_to_json(r.before);
+  j["metrics"]["after"] = metrics_to_json(r.after);
+
+  ordered_json names = ordered_json::array(), prior = ordered_json::array();
+  for (int p : r.svd.params) {
+    names.push_back(std::string(kParamNames[static_cast<std::size_t>(p)]));
+    prior.push_back(kPriorScale[static_cast<std::size_t>(p)]);
+  }
+  ordered_json vt = ordered_json::array();
+  for (Eigen::Index k = 0; k < r.svd.vt.rows(); ++k) {
+    ordered_json row = ordered_json::array();
+    for (Eigen::Index a = 0; a < r.svd.vt.cols(); ++a) row.push_back(r.svd.vt(k, a));
+    vt.push_back(row);
+  }
+  j["svd"]["names"] = names;
+  j["svd"]["singular_values"] = r.svd.singular_values;
+  j["svd"]["vt"] = vt;
+  j["svd"]["column_scale"] = prior;
+
+  ordered_json fit;
+  fit["names"] = names;
+  fit["n_frames"] = r.n_frames;
+  fit["n_stars"] = r.n_stars;
+  fit["n_outliers"] = r.n_outliers;
+  fit["passes"] = r.n_passes;
+  fit["iterations"] = r.n_iterations;
+  fit["cost_initial"] = r.cost_initial;
+  fit["cost_final"] = r.cost_final;
+  fit["chi2_reduced"] = r.chi2_reduced;
+  fit["initial"] = calibration_to_json(r.initial);
+  fit["sigma_naive"] = sigma_to_json(r.sigma_naive);
+  fit["sigma_sandwich"] = sigma_to_json(r.sigma_sandwich);
+  j["fit"] = fit;
+
+  ordered_json corr = ordered_json::array();
+  for (Eigen::Index a = 0; a < r.correlation.rows(); ++a) {
+    ordered_json row = ordered_json::array();
+    for (Eigen::Index b = 0; b < r.correlation.cols(); ++b) row.push_back(r.correlation(a, b));
+    corr.push_back(row);
+  }
+  j["correlation"]["names"] = names;
+  j["correlation"]["matrix"] = corr;
+  j["unobservable"] = r.unobservable;
+  ordered_json coupled = ordered_json::array();
+  for (const auto& [a, b] : r.coupled) coupled.push_back({a, b});
+  j["coupled"] = coupled;
+  j["warnings"] = r.warnings;
+  return j;
+}
+
+}  // namespace dss::calib

@@ -1,0 +1,24 @@
+#pragma once
+// The calibration's output as JSON: `calibration` is exactly the configuration object of
+// DESIGN.md §4 (paste it into a configuration), `sigma` the same structure holding 1-sigma
+// uncertainties (0 for parameters not fitted), `metrics` before/after (eq. 58-60), `svd` the
+// observability analysis (eq. 61-62), plus the fit's bookkeeping and warnings.
+#include <nlohmann/json.hpp>
+
+#include "calib/calibrate.hpp"
+
+namespace dss::calib {
+
+// The §4 calibration object for a parameter vector.
+nlohmann::ordered_json calibration_to_json(const CalibrationParams& p);
+
+// The same structure for per-parameter values (sigma); T_cal_c is 0 (never fitted).
+nlohmann::ordered_json sigma_to_json(const std::array<double, kNumParams>& sigma);
+
+nlohmann::ordered_json metrics_to_json(const MetricsSummary& m);
+
+// The whole result: calibration, sigma, metrics, svd, fit, correlation, unobservable,
+// coupled, warnings.
+nlohmann::ordered_json result_to_json(const CalibrationResult& r);
+
+}  // namespace dss::calib
