@@ -4,6 +4,7 @@ find_package(Ceres REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 add_library(dss_calib STATIC
   calibrate.cpp
+  campaign_json.cpp
   parameters.cpp
   report.cpp
   result_json.cpp)

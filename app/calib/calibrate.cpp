@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -319,7 +320,11 @@ bool calibrate(const Campaign& c, const CalibrationParams& start, const Calibrat
     so.minimizer_progress_to_stdout = false;
     so.num_threads = 1;
     ceres::Solver::Summary summary;
+    const auto t0 = std::chrono::steady_clock::now();
     ceres::Solve(so, problem.get(), &summary);
+    r.last_pass_solve_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.solve_seconds += r.last_pass_solve_seconds;
     if (!summary.IsSolutionUsable()) {
       error = "the solver failed: " + summary.message;
       return false;

@@ -66,6 +66,8 @@ struct CalibrationResult {
   double cost_final = 0.0;
   double chi2_reduced = 0.0;     // 2 cost / (m - n): ~1 when the noise model is right
   int n_frames = 0, n_stars = 0, n_outliers = 0, n_iterations = 0, n_passes = 0;
+  double solve_seconds = 0.0;            // all passes
+  double last_pass_solve_seconds = 0.0;  // the final pass (the inlier problem) alone
   std::vector<std::string> unobservable;                     // parameter names
   std::vector<std::pair<std::string, std::string>> coupled;  // strongly correlated pairs
   std::vector<std::string> warnings;                         // readable sentences

@@ -73,6 +73,8 @@ ordered_json result_to_json(const CalibrationResult& r) {
   fit["cost_initial"] = r.cost_initial;
   fit["cost_final"] = r.cost_final;
   fit["chi2_reduced"] = r.chi2_reduced;
+  fit["solve_seconds"] = r.solve_seconds;
+  fit["last_pass_solve_seconds"] = r.last_pass_solve_seconds;
   fit["initial"] = calibration_to_json(r.initial);
   fit["sigma_naive"] = sigma_to_json(r.sigma_naive);
   fit["sigma_sandwich"] = sigma_to_json(r.sigma_sandwich);

@@ -11,6 +11,7 @@
 
 #include "calib/calibrate.hpp"
 #include "calib/campaign_from_log.hpp"
+#include "calib/campaign_json.hpp"
 #include "calib/report.hpp"
 #include "calib/result_json.hpp"
 #include "host/config.hpp"
@@ -67,6 +68,9 @@ int run_calibrate(int argc, char** argv) {
   app.add_option("--omit", omit_list, "comma-separated parameters to hold at the start")
       ->excludes(fit_opt);
   app.add_option("--report", report_path, "write the readable report here instead of stderr");
+  std::string dump_path;
+  app.add_option("--dump-campaign", dump_path,
+                 "write the prepared campaign (inlier stars) as JSON, for peer checks");
   app.add_option("--gate-sigma", options.gate_sigma, "outlier gate in robust standard deviations")
       ->check(CLI::Range(2.0, 100.0));
   app.add_option("--max-iterations", options.max_iterations, "solver iterations per pass")
@@ -128,6 +132,14 @@ int run_calibrate(int argc, char** argv) {
   if (!calib::calibrate(campaign, start, options, result, error)) {
     std::fprintf(stderr, "dss calibrate: %s\n", error.c_str());
     return 1;
+  }
+  if (!dump_path.empty()) {
+    std::ofstream dump(dump_path);
+    dump << calib::campaign_to_json(campaign, start, options.fit, result.inlier).dump() << "\n";
+    if (!dump) {
+      std::fprintf(stderr, "dss calibrate: cannot write '%s'\n", dump_path.c_str());
+      return 1;
+    }
   }
   const std::string report = calib::format_report(result);
   if (report_path.empty()) {

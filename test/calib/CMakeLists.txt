@@ -14,3 +14,16 @@ gtest_discover_tests(dss_calib_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit
 add_executable(dss_calib_mc_tests test_calibrate_monte_carlo.cpp)
 target_link_libraries(dss_calib_mc_tests PRIVATE dss_calib_testing GTest::gtest_main dss_warnings)
 gtest_discover_tests(dss_calib_mc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slow)
+
+# The scipy peer of the fit (same optimum within 0.1 % of the cost) and the Figure 6 plot,
+# both on a synthetic campaign written by a helper.
+add_executable(dss_calib_synth calib_synth_tool.cpp)
+target_link_libraries(dss_calib_synth PRIVATE dss_calib_testing dss_warnings)
+add_test(NAME calib.peer_scipy
+  COMMAND sh -c "$<TARGET_FILE:dss_calib_synth> --frames 10 \"$0/peer_campaign.json\" \"$0/peer_result.json\" && /usr/bin/python3 \"$1/scripts/peer-calibrate-scipy\" \"$0/peer_campaign.json\" --result \"$0/peer_result.json\""
+          ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(calib.peer_scipy PROPERTIES LABELS slow TIMEOUT 120)
+add_test(NAME calib.plot_observability
+  COMMAND sh -c "$<TARGET_FILE:dss_calib_synth> --articulate --frames 10 \"$0/art_campaign.json\" \"$0/art_result.json\" && /usr/bin/python3 \"$1/scripts/plot-observability\" \"$0/art_result.json\" -o \"$0/art_vt.png\" && test -s \"$0/art_vt.png\""
+          ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(calib.plot_observability PROPERTIES LABELS slow TIMEOUT 120)
