@@ -5,5 +5,6 @@ include(GoogleTest)
 # Each area adds its own test executable(s) in its folder.
 add_subdirectory(core)
 add_subdirectory(astro)
+add_subdirectory(solve)
 add_subdirectory(bench)
 add_subdirectory(firmware)

@@ -57,6 +57,13 @@ bool build_star_batch(std::span<const ObservationFrame* const> frames, const Con
                       const PipelineOptions& options, double approx_lat_rad,
                       double approx_lon_rad, BatchBuild& out, std::string& error);
 
+// The same with the diurnal aberration switched (the first pass of solve_frames runs without
+// it, for a geocentric observer).
+bool build_star_batch_with(std::span<const ObservationFrame* const> frames, const Config& config,
+                           const PipelineOptions& options, double approx_lat_rad,
+                           double approx_lon_rad, bool diurnal, BatchBuild& out,
+                           std::string& error);
+
 // The whole pipeline: one fix (valid or not) for N frames.
 FixRecord solve_frames(std::span<const ObservationFrame* const> frames, const Config& config,
                        const PipelineOptions& options, PipelineCounters* counters = nullptr);

@@ -15,6 +15,8 @@ struct Subcommand {
 constexpr Subcommand kSubcommands[] = {
     {"demo", "solve simulated frames at a random site and compare with the truth",
      dss::tools::run_demo},
+    {"solve", "solve an observation log for position (fix lines on stdout)",
+     dss::tools::run_solve},
 };
 
 void usage(std::FILE* out) {

@@ -1,6 +1,7 @@
 #pragma once
 // Test-only bridges to ERFA (the reference the astronomy is checked against).
 #include <erfa.h>
+#include <erfam.h>
 
 #include <cmath>
 #include <cstdint>

@@ -1,0 +1,160 @@
+// `dss solve`: observation log + configuration -> one fix per line (DESIGN.md §4) on stdout.
+// Single frames by default; --batch N pools N consecutive frames; --per-orientation pools every
+// frame of one `orientation`. Malformed lines give a message on stderr with the line number and
+// a "valid": false fix; the run goes on. A summary goes to stderr.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+
+#include "host/config.hpp"
+#include "host/fix_record.hpp"
+#include "host/observation_log.hpp"
+#include "host/solve_pipeline.hpp"
+#include "tools/subcommands.hpp"
+
+namespace dss::tools {
+
+namespace {
+
+struct Counts {
+  int fixes_valid = 0, fixes_invalid = 0, stars_unidentified = 0;
+};
+
+void emit(const host::FixRecord& fix, Counts& counts) {
+  std::printf("%s\n", host::to_json_line(fix).c_str());
+  if (fix.valid) {
+    ++counts.fixes_valid;
+  } else {
+    ++counts.fixes_invalid;
+  }
+}
+
+void emit_malformed(const host::LogLineResult& r, Counts& counts) {
+  std::fprintf(stderr, "dss solve: %s\n", r.error.c_str());
+  host::FixRecord bad;
+  bad.t = r.t;
+  bad.error = r.error;
+  emit(bad, counts);
+}
+
+void solve_group(const std::vector<const host::ObservationFrame*>& group, const host::Config& config,
+                 const host::PipelineOptions& options, Counts& counts) {
+  if (group.empty()) return;
+  host::PipelineCounters pc;
+  host::FixRecord fix = host::solve_frames(group, config, options, &pc);
+  counts.stars_unidentified += pc.stars_unidentified;
+  if (!fix.valid) {
+    std::fprintf(stderr, "dss solve: line %d: %s\n", group.front()->line, fix.error.c_str());
+  }
+  emit(fix, counts);
+}
+
+}  // namespace
+
+int run_solve(int argc, char** argv) {
+  CLI::App app{
+      "Solve an observation log (JSON Lines, DESIGN.md §4) for position; one fix line per solve "
+      "on stdout, messages and a summary on stderr."};
+  app.name("dss solve");
+  std::string config_path, log_path, nutation = "2000b";
+  int batch = 1;
+  bool per_orientation = false, unit_norm = false, no_diurnal = false;
+  double fast_path_max_s = 60.0, height_m = 0.0;
+  app.add_option("--config", config_path,
+                 "configuration JSON (DESIGN.md §4); every field optional, omitted = defaults");
+  app.add_option("--log", log_path, "observation log, JSON Lines ('-' = stdin)")->required();
+  auto* batch_opt = app.add_option("--batch", batch, "pool N consecutive frames into one solve")
+                        ->check(CLI::Range(1, kMaxFrames));
+  app.add_flag("--per-orientation", per_orientation,
+               "pool all frames of one \"orientation\" into one solve (frames without one are "
+               "solved alone)")
+      ->excludes(batch_opt);
+  app.add_option("--nutation", nutation, "nutation model: 2000b (default, as the firmware) or 2000a")
+      ->check(CLI::IsMember({"2000b", "2000a"}));
+  app.add_flag("--unit-norm", unit_norm, "use the exact unit-norm (Lagrange) solve, eq. 17-22");
+  app.add_flag("--no-diurnal-iteration", no_diurnal,
+               "solve once, without diurnal aberration (default: solve, then redo with the "
+               "solved position)");
+  app.add_option("--fast-path-max-s", fast_path_max_s,
+                 "pooled frames within this many seconds of the first use the fast Earth "
+                 "rotation (about the CIP); others get the full reduction")
+      ->check(CLI::Range(0.0, 86400.0));
+  app.add_option("--height-m", height_m, "observer height above the ellipsoid (diurnal aberration)")
+      ->check(CLI::Range(-1000.0, 100000.0));
+  app.get_formatter()->column_width(30);
+  CLI11_PARSE(app, argc, argv);
+
+  host::Config config;
+  if (!config_path.empty()) {
+    const host::ConfigParseResult r = host::load_config_file(config_path, config);
+    if (!r.ok) {
+      std::fprintf(stderr, "dss solve: %s\n", r.error.c_str());
+      return 2;
+    }
+  }
+  std::ifstream file;
+  std::istream* in = &std::cin;
+  if (log_path != "-") {
+    file.open(log_path);
+    if (!file) {
+      std::fprintf(stderr, "dss solve: cannot open log %s\n", log_path.c_str());
+      return 2;
+    }
+    in = &file;
+  }
+  host::PipelineOptions options;
+  options.nutation = nutation == "2000a" ? &astro::nutation_iau2000a : &astro::nutation_iau2000b;
+  options.unit_norm = unit_norm;
+  options.diurnal_iteration = !no_diurnal;
+  options.fast_path_max_s = fast_path_max_s;
+  options.h_m = height_m;
+
+  host::ObservationLogReader reader(*in);
+  Counts counts;
+  host::LogLineResult line;
+  std::vector<std::unique_ptr<host::ObservationFrame>> keep;  // frames referenced by groups
+  std::vector<const host::ObservationFrame*> group;
+  std::map<std::int32_t, std::vector<const host::ObservationFrame*>> by_orientation;
+  std::vector<std::int32_t> orientation_order;
+  int frames_read = 0;
+  while (reader.next(line)) {
+    if (!line.frame) {
+      emit_malformed(line, counts);
+      continue;
+    }
+    ++frames_read;
+    keep.push_back(std::make_unique<host::ObservationFrame>(std::move(*line.frame)));
+    const host::ObservationFrame* f = keep.back().get();
+    if (per_orientation) {
+      if (!f->orientation) {
+        solve_group({f}, config, options, counts);
+        keep.pop_back();
+        continue;
+      }
+      auto& g = by_orientation[*f->orientation];
+      if (g.empty()) orientation_order.push_back(*f->orientation);
+      g.push_back(f);
+      continue;
+    }
+    group.push_back(f);
+    if (static_cast<int>(group.size()) == batch) {
+      solve_group(group, config, options, counts);
+      group.clear();
+      keep.clear();
+    }
+  }
+  solve_group(group, config, options, counts);  // a final, shorter batch
+  for (std::int32_t o : orientation_order) solve_group(by_orientation[o], config, options, counts);
+
+  std::fprintf(stderr,
+               "dss solve: %d lines, %d frames, %d malformed; %d fixes valid, %d invalid; "
+               "%d stars without catalog data\n",
+               reader.lines_read(), frames_read, reader.malformed(), counts.fixes_valid,
+               counts.fixes_invalid, counts.stars_unidentified);
+  return 0;
+}
+
+}  // namespace dss::tools

@@ -1,0 +1,16 @@
+# dss solve end to end, on logs synthesized by ERFA (test-only generator), and the host parsers.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ERFA REQUIRED IMPORTED_TARGET erfa)
+
+add_executable(dss_solve_tests
+  erfa_log_generator.cpp
+  test_config.cpp
+  test_observation_log.cpp
+  test_solve_end_to_end.cpp
+  test_handwritten_log.cpp)
+target_include_directories(dss_solve_tests PRIVATE ${PROJECT_SOURCE_DIR}/app)
+target_link_libraries(dss_solve_tests PRIVATE dss_host PkgConfig::ERFA GTest::gtest_main dss_warnings)
+target_compile_definitions(dss_solve_tests PRIVATE DSS_BINARY="$<TARGET_FILE:dss>"
+  DSS_TEST_DATA="${PROJECT_SOURCE_DIR}/test/data")
+add_dependencies(dss_solve_tests dss)
+gtest_discover_tests(dss_solve_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
