@@ -1,2 +1,3 @@
-add_executable(dss-bench bench_core.cpp)
-target_link_libraries(dss-bench PRIVATE dss_core dss_sim benchmark::benchmark_main dss_warnings)
+add_executable(dss-bench bench_core.cpp bench_astro.cpp)
+target_link_libraries(dss-bench PRIVATE dss_core dss_sim dss_astro dss_astro_iau2000a
+  benchmark::benchmark_main dss_warnings)
