@@ -7,6 +7,7 @@ add_executable(dss_solve_tests
   test_config.cpp
   test_observation_log.cpp
   test_solve_end_to_end.cpp
+  test_solve_pipeline.cpp
   test_handwritten_log.cpp)
 target_include_directories(dss_solve_tests PRIVATE ${PROJECT_SOURCE_DIR}/app)
 target_link_libraries(dss_solve_tests PRIVATE dss_host PkgConfig::ERFA GTest::gtest_main dss_warnings)
