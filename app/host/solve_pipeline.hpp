@@ -36,6 +36,10 @@ struct PipelineOptions {
   double fast_path_max_s = 60.0; // frames within this of the first use the fast Earth rotation
   StarLookup lookup;             // catalog; empty = records must carry ra/dec
   double h_m = 0.0;              // observer height for the diurnal aberration
+  // Pools with more stars than this (or than kMaxStars, or more than kMaxFrames frames) are
+  // solved by host-side accumulation of the same sums (eq. 25 and the covariance) instead of
+  // a StarBatch; the unit-norm option then does not apply.
+  int max_batch_stars = kMaxStars;
 };
 
 struct PipelineCounters {

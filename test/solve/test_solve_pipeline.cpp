@@ -150,3 +150,36 @@ TEST(SolvePipeline, DiurnalIterationMattersAtTheTenMetreLevel) {
   EXPECT_LE(e_iter, 1.0);
   EXPECT_GT(e_once, 3.0);  // the diurnal aberration (<= 0.32") left out
 }
+
+TEST(SolvePipeline, HostPoolingMatchesTheStarBatchPathAndTakesAnyNumberOfFrames) {
+  const test::GeneratedSite s = site();
+  std::mt19937_64 rng(6);
+  std::vector<ObservationFrame> frames;
+  for (int k = 0; k < 20; ++k) {
+    test::GeneratedFrame fr = kFrame;
+    fr.second = 10.0 + 0.5 * k;
+    fr.heading_rad = 0.3 * k;
+    frames.push_back(parse(test::generate_log_line(s, fr, rng)));
+  }
+  std::vector<const ObservationFrame*> ptrs;
+  for (const auto& f : frames) ptrs.push_back(&f);
+  const Config c = config_for(s);
+  // Six frames (60 stars) both ways.
+  PipelineOptions host_path;
+  host_path.max_batch_stars = 0;
+  const std::span<const ObservationFrame* const> six(ptrs.data(), 6);
+  const FixRecord a = solve_frames(six, c, {}), b = solve_frames(six, c, host_path);
+  ASSERT_TRUE(a.valid && b.valid);
+  EXPECT_NEAR(a.lat_deg, b.lat_deg, 1e-12);
+  EXPECT_NEAR(a.lon_deg, b.lon_deg, 1e-12);
+  EXPECT_NEAR(a.sigma_geo_m, b.sigma_geo_m, 1e-9 * a.sigma_geo_m);
+  EXPECT_NEAR(a.cov_north_east_m2[0][1], b.cov_north_east_m2[0][1], 1e-9 * a.sigma_geo_m * a.sigma_geo_m);
+  EXPECT_NEAR(a.rms_residual_arcsec, b.rms_residual_arcsec, 1e-9);
+  // Twenty frames (200 stars): beyond a StarBatch, still one solve.
+  const FixRecord all = solve_frames(ptrs, c, {});
+  ASSERT_TRUE(all.valid) << all.error;
+  EXPECT_EQ(all.n_frames, 20);
+  EXPECT_EQ(all.n_stars, 200);
+  EXPECT_LE(offset_m(all, s).norm(), 1.0);
+  EXPECT_LT(all.sigma_geo_m, a.sigma_geo_m);
+}
