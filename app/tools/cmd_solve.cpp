@@ -67,7 +67,7 @@ int run_solve(int argc, char** argv) {
                  "configuration JSON (DESIGN.md §4); every field optional, omitted = defaults");
   app.add_option("--log", log_path, "observation log, JSON Lines ('-' = stdin)")->required();
   auto* batch_opt = app.add_option("--batch", batch, "pool N consecutive frames into one solve")
-                        ->check(CLI::Range(1, kMaxFrames));
+                        ->check(CLI::Range(1, 1000000));
   app.add_flag("--per-orientation", per_orientation,
                "pool all frames of one \"orientation\" into one solve (frames without one are "
                "solved alone)")

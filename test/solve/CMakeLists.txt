@@ -15,3 +15,10 @@ target_compile_definitions(dss_solve_tests PRIVATE DSS_BINARY="$<TARGET_FILE:dss
   DSS_TEST_DATA="${PROJECT_SOURCE_DIR}/test/data")
 add_dependencies(dss_solve_tests dss)
 gtest_discover_tests(dss_solve_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# The generator as a tool, for examples (README) and trying dss solve by hand.
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(dss-erfa-loggen erfa_loggen_main.cpp erfa_log_generator.cpp)
+target_link_libraries(dss-erfa-loggen PRIVATE dss_core PkgConfig::ERFA nlohmann_json::nlohmann_json
+  CLI11::CLI11 dss_warnings)
