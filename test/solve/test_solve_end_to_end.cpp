@@ -15,6 +15,14 @@ using namespace dss;
 
 namespace {
 
+// Twelve random scenarios per pressure; three under the sanitizers, where every dss run is
+// ~30 times slower.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kScenarios = 3;
+#else
+constexpr int kScenarios = 12;
+#endif
+
 struct Scenario {
   test::GeneratedSite site;
   std::vector<test::GeneratedFrame> frames;
@@ -60,7 +68,7 @@ double error_m(const nlohmann::json& fix, const test::GeneratedSite& site) {
 void run_scenarios(double pressure_hpa, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   double worst = 0.0, worst_heading_deg = 0.0;
-  for (int sc = 0; sc < 12; ++sc) {
+  for (int sc = 0; sc < kScenarios; ++sc) {
     const Scenario s = random_scenario(rng, pressure_hpa, 4);
     test::ScratchDir dir("dss_e2e");
     std::string log;
