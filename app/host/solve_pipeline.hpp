@@ -36,6 +36,10 @@ struct PipelineOptions {
   double fast_path_max_s = 60.0; // frames within this of the first use the fast Earth rotation
   StarLookup lookup;             // catalog; empty = records must carry ra/dec
   double h_m = 0.0;              // observer height for the diurnal aberration
+  // Pools with more stars than this (or than kMaxStars, or more than kMaxFrames frames) are
+  // solved by host-side accumulation of the same sums (eq. 25 and the covariance) instead of
+  // a StarBatch; the unit-norm option then does not apply.
+  int max_batch_stars = kMaxStars;
 };
 
 struct PipelineCounters {
@@ -56,6 +60,13 @@ struct BatchBuild {
 bool build_star_batch(std::span<const ObservationFrame* const> frames, const Config& config,
                       const PipelineOptions& options, double approx_lat_rad,
                       double approx_lon_rad, BatchBuild& out, std::string& error);
+
+// The same with the diurnal aberration switched (the first pass of solve_frames runs without
+// it, for a geocentric observer).
+bool build_star_batch_with(std::span<const ObservationFrame* const> frames, const Config& config,
+                           const PipelineOptions& options, double approx_lat_rad,
+                           double approx_lon_rad, bool diurnal, BatchBuild& out,
+                           std::string& error);
 
 // The whole pipeline: one fix (valid or not) for N frames.
 FixRecord solve_frames(std::span<const ObservationFrame* const> frames, const Config& config,

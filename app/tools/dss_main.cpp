@@ -19,6 +19,8 @@ constexpr Subcommand kSubcommands[] = {
      dss::tools::run_montecarlo},
     {"decode", "decode the firmware's frame stream (FILE or -) into fix and status lines",
      dss::tools::run_decode},
+    {"solve", "solve an observation log for position (fix lines on stdout)",
+     dss::tools::run_solve},
 };
 
 void usage(std::FILE* out) {
