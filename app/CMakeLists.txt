@@ -12,6 +12,8 @@ if(DSS_TARGET_MCU)
             -P ${PROJECT_SOURCE_DIR}/toolchain/check_no_heap.cmake
     VERBATIM)
 else()
+  find_package(CLI11 REQUIRED)
   add_subdirectory(host)
+  add_subdirectory(emulators)
   add_subdirectory(tools)
 endif()

@@ -227,7 +227,7 @@ D801DriverEvent D801Driver<Port>::poll(std::uint64_t now_us) {
   }
   if (state_ == State::kStartup) {
     step_startup(now_us);
-    return event_;
+    if (state_ == State::kStartup) return event_;
   }
   if (state_ == State::kIdle && event_ == D801DriverEvent::kNone && now_us >= next_request_us_) {
     ++counters_.requests;

@@ -34,7 +34,9 @@ IoStatus TtyPort::apply(int fd, const LineSettings& s) {
   if (s.flow == FlowControl::kRtsCts) t.c_cflag |= CRTSCTS;
   t.c_ispeed = s.baud;
   t.c_ospeed = s.baud;
-  t.c_cc[VMIN] = 0;
+  // VMIN 1 with O_NONBLOCK: no data is EAGAIN, and a read of 0 really is a hang-up (with VMIN 0
+  // the tty would return 0 for "nothing yet" too).
+  t.c_cc[VMIN] = 1;
   t.c_cc[VTIME] = 0;
   if (::ioctl(fd, TCSETS2, &t) != 0) return IoStatus::kUnsupported;
   termios2 back{};

@@ -1,0 +1,20 @@
+# Drivers, HAL backends and emulators: parser unit tests, drivers on the fake port, and drivers
+# against the emulators over real ptys / TCP with and without injected faults.
+add_executable(dss_driver_tests
+  test_nsp_parser.cpp
+  test_st16rt_result.cpp
+  test_st16rt_driver.cpp
+  test_d801_parser.cpp
+  test_d801_driver.cpp
+  test_hal.cpp)
+target_link_libraries(dss_driver_tests PRIVATE dss_drivers dss_emulators dss_hal_fake dss_hal_posix
+  GTest::gtest_main dss_warnings)
+gtest_discover_tests(dss_driver_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+add_executable(dss_driver_pty_tests test_drivers_pty.cpp)
+target_link_libraries(dss_driver_pty_tests PRIVATE dss_drivers dss_emulators dss_hal_posix
+  GTest::gtest_main dss_warnings)
+gtest_discover_tests(dss_driver_pty_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 120)
+# The MCU UART backend's logic, compiled for the host against a register block in RAM.
+target_sources(dss_driver_tests PRIVATE ${PROJECT_SOURCE_DIR}/hal/mcu/cmsdk_uart.cpp)
+target_include_directories(dss_driver_tests PRIVATE ${PROJECT_SOURCE_DIR}/hal)
