@@ -16,5 +16,5 @@ else()
     posix/file_block_storage.cpp)
   target_link_libraries(dss_hal_posix PUBLIC dss_hal PRIVATE dss_warnings)
   # USB-serial bridges claimed directly (host only).
-  # add_subdirectory(libusb)
+  add_subdirectory(libusb)
 endif()

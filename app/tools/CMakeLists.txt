@@ -1,6 +1,9 @@
 
 add_executable(dss
   dss_main.cpp
-  cmd_demo.cpp)
+  cmd_demo.cpp
+  cmd_probe.cpp
+  port_spec.cpp)
 target_include_directories(dss PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(dss PRIVATE dss_host dss_sim CLI11::CLI11 dss_warnings)
+target_link_libraries(dss PRIVATE dss_host dss_sim dss_drivers dss_hal_posix dss_hal_libusb CLI11::CLI11
+  dss_warnings)

@@ -15,6 +15,8 @@ struct Subcommand {
 constexpr Subcommand kSubcommands[] = {
     {"demo", "solve simulated frames at a random site and compare with the truth",
      dss::tools::run_demo},
+    {"probe", "read a star tracker or inclinometer (tty, tcp: or usb:) and print JSON lines",
+     dss::tools::run_probe},
 };
 
 void usage(std::FILE* out) {

@@ -4,5 +4,6 @@
 namespace dss::tools {
 
 int run_demo(int argc, char** argv);
+int run_probe(int argc, char** argv);
 
 }  // namespace dss::tools

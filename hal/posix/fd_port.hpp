@@ -31,6 +31,7 @@ class FdPort {
   int last_errno() const { return last_errno_; }
 
  protected:
+  void set_errno(int e) { last_errno_ = e; }
   // Called when an operation finds the fd closed: return true if it was reopened.
   virtual bool try_reopen() { return false; }
   virtual void on_disconnect() {}

@@ -49,7 +49,10 @@ IoStatus TtyPort::open(const std::string& path, const LineSettings& settings) {
   path_ = path;
   settings_ = settings;
   const int fd = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) return IoStatus::kDisconnected;
+  if (fd < 0) {
+    set_errno(errno);
+    return IoStatus::kDisconnected;
+  }
   const IoStatus st = apply(fd, settings);
   if (st != IoStatus::kOk) {
     ::close(fd);

@@ -6,8 +6,10 @@ add_executable(dss_driver_tests
   test_st16rt_driver.cpp
   test_d801_parser.cpp
   test_d801_driver.cpp
-  test_hal.cpp)
+  test_hal.cpp
+  test_usb_bridge.cpp)
 target_link_libraries(dss_driver_tests PRIVATE dss_drivers dss_emulators dss_hal_fake dss_hal_posix
+  dss_hal_libusb
   GTest::gtest_main dss_warnings)
 gtest_discover_tests(dss_driver_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 

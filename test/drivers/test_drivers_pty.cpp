@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstdio>
 #include <thread>
 
 #include "emulators/runner.hpp"
@@ -77,7 +78,7 @@ TiltRun run_tilt(const emu::FaultConfig& faults, std::uint32_t requests) {
   EXPECT_EQ(port.open(master.slave_path(), hal::line_8n1(tufftilt::wire::kBaud)), hal::IoStatus::kOk);
   tufftilt::D801Config cfg;
   cfg.period_us = 3000;
-  cfg.timeout_us = 60'000;
+  cfg.timeout_us = 30'000;
   cfg.startup_gap_us = 20'000;
   tufftilt::D801Driver<TtyPort> drv(port, cfg);
   TiltRun run;
@@ -129,7 +130,7 @@ TEST(TiltOverPty, FaultyLinkLosesOnlyWhatItReports) {
   f.truncate_reply = 0.04;
   f.garbage_reply = 0.05;
   f.stall_reply = 0.02;
-  f.stall_us = 100'000;  // beyond the driver's timeout: a late reply
+  f.stall_us = 50'000;  // beyond the driver's timeout: a late reply
   f.ignore_request = 0.03;
   f.seed = 11;
   const TiltRun r = run_tilt(f, 300);
@@ -142,6 +143,11 @@ TEST(TiltOverPty, FaultyLinkLosesOnlyWhatItReports) {
   EXPECT_GT(r.counters.timeouts, 0u);
   EXPECT_GT(r.counters.line.checksum_errors + r.counters.line.format_errors + r.counters.line.garbage_lines, 10u);
   EXPECT_GT(r.faults.bytes_flipped + r.faults.bytes_dropped, 10u);
+  std::printf("tilt faulty link: %u requests, %u delivered intact, %u reported lost, %u retries, "
+              "%u timeouts, %u checksum, %u format, %u garbage lines, %u unsolicited\n",
+              r.counters.requests, r.delivered, r.lost, r.counters.retries, r.counters.timeouts,
+              r.counters.line.checksum_errors, r.counters.line.format_errors,
+              r.counters.line.garbage_lines, r.counters.unsolicited);
 }
 
 struct St16Run {
@@ -154,7 +160,7 @@ St16Run run_st16(Port& port, emu::St16Device& dev, hal::ISerialPort& mport, cons
                  std::uint32_t requests, std::function<void()> hang_up = nullptr) {
   st16rt::St16Config cfg;
   cfg.period_us = 5000;
-  cfg.timeout_us = 80'000;
+  cfg.timeout_us = 40'000;
   cfg.max_retries = 3;
   st16rt::St16Driver<Port> drv(port, cfg);
   St16Run run;
@@ -224,7 +230,7 @@ TEST(St16OverPty, FaultyLinkLosesOnlyWhatItReports) {
   f.truncate_reply = 0.04;
   f.garbage_reply = 0.05;
   f.stall_reply = 0.02;
-  f.stall_us = 150'000;
+  f.stall_us = 60'000;
   f.ignore_request = 0.03;
   f.nak_reply = 0.03;
   f.seed = 5;
@@ -236,6 +242,11 @@ TEST(St16OverPty, FaultyLinkLosesOnlyWhatItReports) {
   EXPECT_GT(r.counters.retries, 10u);
   EXPECT_GT(r.counters.naks, 0u);
   EXPECT_GT(r.counters.link.failures(), 5u);
+  std::printf("st16 faulty link: %u requests, %u delivered intact, %u reported lost, %u retries, "
+              "%u timeouts, %u naks, %u crc, %u runt, %u framing, %u fragment, %u stale\n",
+              r.counters.requests, r.delivered, r.lost, r.counters.retries, r.counters.timeouts,
+              r.counters.naks, r.counters.link.crc_errors, r.counters.link.runts,
+              r.counters.link.framing_errors, r.counters.fragment_errors, r.counters.stale_replies);
 }
 
 TEST(St16OverTcp, DisconnectsAreReportedAndTheDriverReconnects) {
