@@ -11,6 +11,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(DSS_BUILD_TESTS "Build the unit tests, benchmarks and host tools" ON)
 option(DSS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DSS_FUZZ "Build the libFuzzer targets (clang; the `fuzz` preset)" OFF)
 
 if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
   set(DSS_TARGET_MCU ON)
@@ -44,10 +45,20 @@ if(DSS_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(DSS_FUZZ)
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(lib)
 add_subdirectory(hal)
 add_subdirectory(drivers)
 add_subdirectory(app)
+
+if(DSS_FUZZ)
+  add_subdirectory(test/fuzz)
+endif()
 
 if(NOT DSS_TARGET_MCU AND DSS_BUILD_TESTS)
   enable_testing()
