@@ -270,6 +270,9 @@ TEST(St16OverTcp, DisconnectsAreReportedAndTheDriverReconnects) {
   EXPECT_GT(r.counters.disconnects, 0u);
   EXPECT_GT(port.reconnects(), 0u);
   EXPECT_GT(r.delivered, 100u);
+  std::printf("st16 tcp with disconnects: %u requests, %u delivered intact, %u reported lost, "
+              "%u disconnects seen, %u reconnects\n", r.counters.requests, r.delivered, r.lost,
+              r.counters.disconnects, port.reconnects());
 }
 
 TEST(PtyHangUp, DriverSeesADisconnect) {
