@@ -21,3 +21,8 @@ gtest_discover_tests(dss_driver_pty_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS
 # The MCU UART backend's logic, compiled for the host against a register block in RAM.
 target_sources(dss_driver_tests PRIVATE ${PROJECT_SOURCE_DIR}/hal/mcu/cmsdk_uart.cpp)
 target_include_directories(dss_driver_tests PRIVATE ${PROJECT_SOURCE_DIR}/hal)
+
+# `dss probe` against the emulators started from the command line, as the README shows.
+add_test(NAME drivers.probe_against_emulators
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/probe_cli_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(drivers.probe_against_emulators PROPERTIES LABELS unit TIMEOUT 60)
