@@ -15,6 +15,7 @@ option(DSS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 # (aarch64-linux preset) turns them off, and builds GoogleTest from Debian's sources for the target.
 option(DSS_HOST_TOOLS "Build the host tools and benchmarks" ON)
 option(DSS_GTEST_FROM_SOURCE "Build GoogleTest from /usr/src/googletest for the target" OFF)
+option(DSS_FUZZ "Build the libFuzzer targets (clang; the `fuzz` preset)" OFF)
 
 if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
   set(DSS_TARGET_MCU ON)
@@ -48,10 +49,20 @@ if(DSS_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(DSS_FUZZ)
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(lib)
 add_subdirectory(hal)
 add_subdirectory(drivers)
 add_subdirectory(app)
+
+if(DSS_FUZZ)
+  add_subdirectory(test/fuzz)
+endif()
 
 if(NOT DSS_TARGET_MCU AND DSS_BUILD_TESTS)
   enable_testing()

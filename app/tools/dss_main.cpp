@@ -21,6 +21,8 @@ constexpr Subcommand kSubcommands[] = {
      dss::tools::run_decode},
     {"solve", "solve an observation log for position (fix lines on stdout)",
      dss::tools::run_solve},
+    {"probe", "read a star tracker or inclinometer (tty, tcp: or usb:) and print JSON lines",
+     dss::tools::run_probe},
 };
 
 void usage(std::FILE* out) {
