@@ -15,7 +15,9 @@ target_link_libraries(dss_core PUBLIC Eigen3::Eigen dss_eigen_config PRIVATE dss
 # Host-only simulation helpers (random scenes for tests, demos and Monte Carlo).
 if(NOT DSS_TARGET_MCU)
   add_library(dss_sim STATIC
+    sim/inclinometer_inverse.cpp
     sim/montecarlo.cpp
+    sim/orientation_plan.cpp
     sim/performance_map.cpp
     sim/pinhole_camera.cpp
     sim/sky_source.cpp
@@ -52,4 +54,10 @@ target_link_libraries(dss_astro PUBLIC dss_core PRIVATE dss_warnings dss_firmwar
 if(NOT DSS_TARGET_MCU)
   add_library(dss_astro_iau2000a STATIC astro/nutation_2000a.cpp)
   target_link_libraries(dss_astro_iau2000a PUBLIC dss_astro PRIVATE dss_warnings dss_firmware_codegen)
+endif()
+
+# The sextant's forward model for simulated observation logs: catalog + astronomy + sensors.
+if(NOT DSS_TARGET_MCU)
+  add_library(dss_sim_scene STATIC sim/scene_simulator.cpp)
+  target_link_libraries(dss_sim_scene PUBLIC dss_sim_catalog dss_astro PRIVATE dss_warnings)
 endif()

@@ -9,3 +9,7 @@ set_tests_properties(cli_montecarlo PROPERTIES LABELS unit TIMEOUT 120)
 add_executable(dss_sim_catalog_tests test_catalog_sky.cpp)
 target_link_libraries(dss_sim_catalog_tests PRIVATE dss_sim_catalog GTest::gtest_main dss_warnings)
 gtest_discover_tests(dss_sim_catalog_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+add_executable(dss_sim_scene_tests test_scene_simulator.cpp)
+target_link_libraries(dss_sim_scene_tests PRIVATE dss_sim_scene GTest::gtest_main dss_warnings)
+gtest_discover_tests(dss_sim_scene_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
