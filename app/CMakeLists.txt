@@ -1,4 +1,5 @@
 # The superloop firmware (MCU) and the host tools.
+add_subdirectory(protocol)
 if(DSS_TARGET_MCU)
   add_executable(dss-firmware.elf
     firmware/selftest_main.cpp
@@ -27,5 +28,8 @@ if(DSS_TARGET_MCU)
     VERBATIM)
 else()
   add_subdirectory(host)
-  add_subdirectory(tools)
+  if(DSS_HOST_TOOLS)
+    add_subdirectory(calib)
+    add_subdirectory(tools)
+  endif()
 endif()
