@@ -1,0 +1,309 @@
+// `dss simulate`: an observation log (DESIGN.md §4, JSON Lines) and its truth file for a site,
+// a time span, a frame rate and an orientation plan, from the built-in catalog through the
+// tracker's pinhole camera, with the sensors' noise, optional refraction, calibration errors
+// and inclinometer temperature drift. The calibration (from --config, or drawn with
+// --random-calibration) is applied in the inverse direction: a firmware configured with it
+// recovers the site. The truth file is {"lat_deg", "lon_deg", "h_m", "calibration"}.
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "host/config.hpp"
+#include "host/observation_log.hpp"
+#include "sim/catalog_sky.hpp"
+#include "sim/orientation_plan.hpp"
+#include "sim/random.hpp"
+#include "sim/scene_simulator.hpp"
+#include "tools/progress_bar.hpp"
+#include "tools/subcommands.hpp"
+
+namespace dss::tools {
+
+namespace {
+
+using nlohmann::ordered_json;
+
+// A plausible set of Table 1 errors for tests of the calibration: mounting misalignments of a
+// few hundredths of a degree, a timing offset of a fraction of a second, a latitude bias of
+// arcseconds, scale factors within 0.5 % and small temperature coefficients.
+sim::SextantCalibration random_calibration(std::uint64_t seed) {
+  sim::Xoshiro256pp rng(seed ^ 0xC0FFEEull);
+  const sim::NormalZiggurat& n = sim::standard_normal();
+  sim::SextantCalibration c;
+  const double r_sigma = 0.05 * kRadPerDeg;
+  c.incl.r_x_rad = Vec3(n(rng), n(rng), n(rng)) * r_sigma;
+  c.incl.r_y_rad = Vec3(n(rng), n(rng), n(rng)) * r_sigma;
+  for (int k = 0; k < 2; ++k) {
+    c.incl.scale[k] = 1.0 + 0.005 * n(rng);
+    c.incl.k_scale_per_c[k] = 1e-4 * n(rng);
+    c.incl.k_zero_rad_per_c[k] = 0.4 * kRadPerArcsec * n(rng);
+  }
+  c.incl.t_cal_c = 20.0;
+  c.dt_s = 0.5 * n(rng);
+  c.dphi_rad = 10.0 * kRadPerArcsec * n(rng);
+  return c;
+}
+
+ordered_json calibration_json(const sim::SextantCalibration& c) {
+  const InclinometerCalibration& i = c.incl;
+  ordered_json j;
+  j["r_x"] = {i.r_x_rad.x(), i.r_x_rad.y(), i.r_x_rad.z()};
+  j["r_y"] = {i.r_y_rad.x(), i.r_y_rad.y(), i.r_y_rad.z()};
+  j["dt_s"] = c.dt_s;
+  j["dphi_rad"] = c.dphi_rad;
+  j["S"] = {i.scale[0], i.scale[1]};
+  j["K_S"] = {i.k_scale_per_c[0], i.k_scale_per_c[1]};
+  j["K_Z"] = {i.k_zero_rad_per_c[0], i.k_zero_rad_per_c[1]};
+  j["T_cal_c"] = i.t_cal_c;
+  return j;
+}
+
+ordered_json frame_json(const sim::SimulatedFrame& f, bool ids_only) {
+  ordered_json j;
+  j["t"] = host::format_iso8601_utc(f.t_stamp);
+  ordered_json stars = ordered_json::array();
+  for (const sim::SimulatedStar& s : f.stars) {
+    ordered_json r;
+    r["id"] = s.id;
+    r["v"] = {s.v_s.x(), s.v_s.y(), s.v_s.z()};
+    if (!ids_only) {
+      r["ra"] = s.ra_deg;
+      r["dec"] = s.dec_deg;
+      r["pmra"] = s.pmra_mas_per_yr;
+      r["pmdec"] = s.pmdec_mas_per_yr;
+      r["plx"] = s.plx_mas;
+    }
+    r["mag"] = s.mag;
+    stars.push_back(std::move(r));
+  }
+  j["stars"] = std::move(stars);
+  j["incl"] = {{"x_deg", f.incl.x_rad * kDegPerRad},
+               {"y_deg", f.incl.y_rad * kDegPerRad},
+               {"temp_c", f.incl.temp_c}};
+  j["q_si"] = {f.q_si.w(), f.q_si.x(), f.q_si.y(), f.q_si.z()};
+  j["orientation"] = f.orientation;
+  return j;
+}
+
+// Writes `text` to `path` through a temporary file, so a failed run leaves no partial output.
+bool write_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out || !(out << text) || !out.flush()) {
+      std::fprintf(stderr, "dss simulate: cannot write %s\n", path.c_str());
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      return false;
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::fprintf(stderr, "dss simulate: cannot write %s: %s\n", path.c_str(), ec.message().c_str());
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+int run_simulate(int argc, char** argv) {
+  CLI::App app{"Simulate an observation log (DESIGN.md §4) and its truth file for a site, time "
+               "span, frame rate and orientation plan."};
+  app.name("dss simulate");
+  std::string log_path, truth_path, config_path, start = "2021-06-01T04:00:00Z", plan_name = "random";
+  double lat_deg = 43.7735, lon_deg = -79.5019, h_m = 200.0;
+  double duration_s = 60.0, rate_hz = 2.0;
+  int orientations = 10, max_stars = 10;
+  double tilt_sigma_deg = 2.0, tilt_deg = 0.0, jitter_deg = 0.0, mag_limit = 9.0;
+  std::vector<double> headings_deg{0.0, 90.0, 180.0, 270.0};
+  std::optional<double> sigma_star_arcsec, sigma_incl_arcsec, pressure_hpa;
+  double air_temp_c = 10.0, rh = 0.0, wavelength_um = 0.55;
+  std::string refraction_model = "refco";
+  double temp_c = 20.0, temp_drift_c_per_h = 0.0;
+  bool random_cal = false, ids_only = false;
+  std::uint64_t seed = 1;
+  sim::PinholeCamera camera;
+  double pixel_um = camera.pixel_pitch_m * 1e6, focal_mm = camera.focal_length_m * 1e3;
+
+  app.add_option("--log", log_path, "observation log to write (JSON Lines)")->required();
+  app.add_option("--truth", truth_path, "truth file to write (JSON)")->required();
+  app.add_option("--config", config_path,
+                 "configuration (DESIGN.md §4) the simulated sextant is to be correct for: its "
+                 "c_sa, calibration, eop, atmosphere and noise are used");
+  app.add_option("--lat-deg", lat_deg, "site geodetic latitude")->check(CLI::Range(-89.9, 89.9));
+  app.add_option("--lon-deg", lon_deg, "site east longitude")->check(CLI::Range(-180.0, 180.0));
+  app.add_option("--h-m", h_m, "site height above the ellipsoid")->check(CLI::Range(-500.0, 1e5));
+  app.add_option("--start", start, "UTC time stamp of the first frame (ISO 8601, Z)");
+  app.add_option("--duration-s", duration_s, "time span of the log")->check(CLI::Range(0.0, 1e7));
+  app.add_option("--rate-hz", rate_hz, "frame rate")->check(CLI::Range(1e-4, 1000.0));
+  app.add_option("--plan", plan_name,
+                 "orientation plan: random (heading uniform, tilts N(0, --tilt-sigma-deg)), "
+                 "headings (--headings-deg at --tilt-deg), strapdown (4 headings x level + 10 deg "
+                 "about 4 axes), articulate (level within 0.02 deg, 6 headings)")
+      ->check(CLI::IsMember({"random", "headings", "strapdown", "articulate"}));
+  app.add_option("--orientations", orientations, "random plan: number of orientations")
+      ->check(CLI::Range(1, 100000));
+  app.add_option("--tilt-sigma-deg", tilt_sigma_deg, "random plan: tilt per axis, 1 sigma")
+      ->check(CLI::Range(0.0, 30.0));
+  app.add_option("--headings-deg", headings_deg, "headings plan: the headings")->delimiter(',');
+  app.add_option("--tilt-deg", tilt_deg, "headings plan: tilt about the unit's y axis")
+      ->check(CLI::Range(-45.0, 45.0));
+  app.add_option("--jitter-deg", jitter_deg, "perturb plan headings and tilts by up to this")
+      ->check(CLI::Range(0.0, 10.0));
+  app.add_option("--max-stars", max_stars, "brightest stars per frame")
+      ->check(CLI::Range(3, kMaxStars));
+  app.add_option("--mag-limit", mag_limit, "faintest visual magnitude")->check(CLI::Range(0.0, 9.0));
+  app.add_option("--width-px", camera.width_px, "detector width")->check(CLI::Range(16, 100000));
+  app.add_option("--height-px", camera.height_px, "detector height")->check(CLI::Range(16, 100000));
+  app.add_option("--pixel-um", pixel_um, "pixel pitch")->check(CLI::Range(0.1, 100.0));
+  app.add_option("--focal-mm", focal_mm, "focal length")->check(CLI::Range(1.0, 10000.0));
+  app.add_option("--sigma-star-arcsec", sigma_star_arcsec,
+                 "star direction noise per axis (default: config, else 7.2)")
+      ->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--sigma-incl-arcsec", sigma_incl_arcsec,
+                 "inclinometer noise per axis on the raw angles (default: config, else 3.6)")
+      ->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--pressure-hpa", pressure_hpa,
+                 "air pressure for refraction, 0 = none (default: config, else 0)")
+      ->check(CLI::Range(0.0, 1200.0));
+  app.add_option("--air-temp-c", air_temp_c, "air temperature for refraction")
+      ->check(CLI::Range(-90.0, 60.0));
+  app.add_option("--rh", rh, "relative humidity 0..1")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--wavelength-um", wavelength_um, "effective wavelength")
+      ->check(CLI::Range(0.3, 2.0));
+  app.add_option("--refraction", refraction_model, "refraction model: refco or bennett")
+      ->check(CLI::IsMember({"refco", "bennett"}));
+  app.add_option("--temp-c", temp_c, "inclinometer temperature at the first frame")
+      ->check(CLI::Range(-60.0, 100.0));
+  app.add_option("--temp-drift-c-per-h", temp_drift_c_per_h, "inclinometer temperature drift")
+      ->check(CLI::Range(-100.0, 100.0));
+  app.add_flag("--random-calibration", random_cal,
+               "draw the calibration errors (seeded) instead of taking the config's");
+  app.add_flag("--ids-only", ids_only,
+               "write only star ids (the solver then looks stars up in the built-in catalog)");
+  app.add_option("--seed", seed, "random seed");
+  app.get_formatter()->column_width(32);
+  CLI11_PARSE(app, argc, argv);
+
+  host::Config cfg;
+  if (!config_path.empty()) {
+    const host::ConfigParseResult r = host::load_config_file(config_path, cfg);
+    if (!r.ok) {
+      std::fprintf(stderr, "dss simulate: %s\n", r.error.c_str());
+      return 2;
+    }
+  }
+  astro::UtcTime t0;
+  if (!host::parse_iso8601_utc(start, t0)) {
+    std::fprintf(stderr, "dss simulate: --start '%s' is not an ISO 8601 UTC time (…Z)\n",
+                 start.c_str());
+    return 2;
+  }
+  if (plan_name == "headings" && (headings_deg.empty() || headings_deg.size() > 10000)) {
+    std::fprintf(stderr, "dss simulate: --headings-deg needs 1 to 10000 values\n");
+    return 2;
+  }
+
+  sim::SceneConfig scene;
+  scene.lat_rad = lat_deg * kRadPerDeg;
+  scene.lon_rad = lon_deg * kRadPerDeg;
+  scene.h_m = h_m;
+  scene.c_sa = cfg.c_sa;
+  scene.calibration.incl = cfg.incl;
+  scene.calibration.dt_s = cfg.dt_s;
+  scene.calibration.dphi_rad = cfg.dphi_rad;
+  if (random_cal) scene.calibration = random_calibration(seed);
+  camera.pixel_pitch_m = pixel_um * 1e-6;
+  camera.focal_length_m = focal_mm * 1e-3;
+  scene.camera = camera;
+  scene.mag_limit = mag_limit;
+  scene.max_stars = max_stars;
+  scene.sigma_star_rad =
+      sigma_star_arcsec ? *sigma_star_arcsec * kRadPerArcsec : cfg.noise.sigma_star_rad;
+  scene.sigma_incl_rad =
+      sigma_incl_arcsec ? *sigma_incl_arcsec * kRadPerArcsec : cfg.noise.sigma_incl_rad;
+  scene.atmosphere = cfg.atmosphere;
+  if (pressure_hpa) {
+    scene.atmosphere.pressure_hpa = *pressure_hpa;
+    scene.atmosphere.temp_c = air_temp_c;
+    scene.atmosphere.rh = rh;
+    scene.atmosphere.wavelength_um = wavelength_um;
+    scene.atmosphere.model =
+        refraction_model == "bennett" ? astro::RefractionModel::kBennett : astro::RefractionModel::kRefco;
+  }
+  scene.eop = cfg.eop;
+  scene.temp_start_c = temp_c;
+  scene.temp_drift_c_per_s = temp_drift_c_per_h / 3600.0;
+
+  sim::PlanOptions plan_options;
+  sim::parse_plan_kind(plan_name, plan_options.kind);
+  plan_options.orientations = orientations;
+  plan_options.tilt_sigma_rad = tilt_sigma_deg * kRadPerDeg;
+  plan_options.headings_rad.clear();
+  for (double h : headings_deg) plan_options.headings_rad.push_back(h * kRadPerDeg);
+  plan_options.tilt_rad = tilt_deg * kRadPerDeg;
+  plan_options.jitter_rad = jitter_deg * kRadPerDeg;
+  plan_options.seed = seed;
+  const std::vector<sim::PlannedOrientation> plan = sim::make_plan(plan_options);
+
+  const long n_frames = std::max(1L, std::lround(std::floor(duration_s * rate_hz + 1e-9)));
+  if (n_frames < static_cast<long>(plan.size())) {
+    std::fprintf(stderr,
+                 "dss simulate: %ld frames cannot visit the plan's %zu orientations; lengthen "
+                 "--duration-s or raise --rate-hz\n",
+                 n_frames, plan.size());
+    return 2;
+  }
+
+  const sim::StarListSky sky = sim::make_catalog_sky(mag_limit);
+  const sim::SceneSimulator simulator(scene, sky);
+  sim::Xoshiro256pp rng(seed);
+  std::string log;
+  long written = 0, dropped = 0;
+  ProgressBar bar("dss simulate");
+  for (long k = 0; k < n_frames; ++k) {
+    const double elapsed_s = static_cast<double>(k) / rate_hz;
+    const astro::UtcTime t{t0.t_utc_us + std::llround(elapsed_s * 1e6), false};
+    const auto o = static_cast<std::size_t>(k * static_cast<long>(plan.size()) / n_frames);
+    sim::SimulatedFrame frame;
+    const Status st = simulator.frame(t, elapsed_s, plan[o], static_cast<int>(o), rng, frame);
+    if (st != Status::kOk) {
+      ++dropped;
+      if (dropped <= 5) {
+        std::fprintf(stderr, "dss simulate: frame %ld (orientation %zu) not written: %s\n", k, o,
+                     to_string(st));
+      }
+      continue;
+    }
+    log += frame_json(frame, ids_only).dump();
+    log += '\n';
+    ++written;
+    if ((k & 63) == 0 || k + 1 == n_frames) bar.update(k + 1, n_frames);
+  }
+  if (written == 0) {
+    std::fprintf(stderr, "dss simulate: no frame could be simulated; nothing written\n");
+    return 1;
+  }
+  ordered_json truth;
+  truth["lat_deg"] = lat_deg;
+  truth["lon_deg"] = lon_deg;
+  truth["h_m"] = h_m;
+  truth["calibration"] = calibration_json(scene.calibration);
+  if (!write_atomically(log_path, log) || !write_atomically(truth_path, truth.dump(2) + "\n")) {
+    return 1;
+  }
+  std::fprintf(stderr,
+               "dss simulate: %ld frames (%zu orientations, plan %s) written to %s, truth to %s%s\n",
+               written, plan.size(), plan_name.c_str(), log_path.c_str(), truth_path.c_str(),
+               dropped ? " (some frames dropped: too few stars)" : "");
+  return 0;
+}
+
+}  // namespace dss::tools
