@@ -15,6 +15,7 @@
 
 #include "host/config.hpp"
 #include "host/observation_log.hpp"
+#include "host/simulated_log.hpp"
 #include "sim/catalog_sky.hpp"
 #include "sim/orientation_plan.hpp"
 #include "sim/random.hpp"
@@ -47,47 +48,6 @@ sim::SextantCalibration random_calibration(std::uint64_t seed) {
   c.dt_s = 0.5 * n(rng);
   c.dphi_rad = 10.0 * kRadPerArcsec * n(rng);
   return c;
-}
-
-ordered_json calibration_json(const sim::SextantCalibration& c) {
-  const InclinometerCalibration& i = c.incl;
-  ordered_json j;
-  j["r_x"] = {i.r_x_rad.x(), i.r_x_rad.y(), i.r_x_rad.z()};
-  j["r_y"] = {i.r_y_rad.x(), i.r_y_rad.y(), i.r_y_rad.z()};
-  j["dt_s"] = c.dt_s;
-  j["dphi_rad"] = c.dphi_rad;
-  j["S"] = {i.scale[0], i.scale[1]};
-  j["K_S"] = {i.k_scale_per_c[0], i.k_scale_per_c[1]};
-  j["K_Z"] = {i.k_zero_rad_per_c[0], i.k_zero_rad_per_c[1]};
-  j["T_cal_c"] = i.t_cal_c;
-  return j;
-}
-
-ordered_json frame_json(const sim::SimulatedFrame& f, bool ids_only) {
-  ordered_json j;
-  j["t"] = host::format_iso8601_utc(f.t_stamp);
-  ordered_json stars = ordered_json::array();
-  for (const sim::SimulatedStar& s : f.stars) {
-    ordered_json r;
-    r["id"] = s.id;
-    r["v"] = {s.v_s.x(), s.v_s.y(), s.v_s.z()};
-    if (!ids_only) {
-      r["ra"] = s.ra_deg;
-      r["dec"] = s.dec_deg;
-      r["pmra"] = s.pmra_mas_per_yr;
-      r["pmdec"] = s.pmdec_mas_per_yr;
-      r["plx"] = s.plx_mas;
-    }
-    r["mag"] = s.mag;
-    stars.push_back(std::move(r));
-  }
-  j["stars"] = std::move(stars);
-  j["incl"] = {{"x_deg", f.incl.x_rad * kDegPerRad},
-               {"y_deg", f.incl.y_rad * kDegPerRad},
-               {"temp_c", f.incl.temp_c}};
-  j["q_si"] = {f.q_si.w(), f.q_si.x(), f.q_si.y(), f.q_si.z()};
-  j["orientation"] = f.orientation;
-  return j;
 }
 
 // Writes `text` to `path` through a temporary file, so a failed run leaves no partial output.
@@ -282,7 +242,7 @@ int run_simulate(int argc, char** argv) {
       }
       continue;
     }
-    log += frame_json(frame, ids_only).dump();
+    log += host::simulated_frame_json(frame, ids_only).dump();
     log += '\n';
     ++written;
     if ((k & 63) == 0 || k + 1 == n_frames) bar.update(k + 1, n_frames);
@@ -291,11 +251,7 @@ int run_simulate(int argc, char** argv) {
     std::fprintf(stderr, "dss simulate: no frame could be simulated; nothing written\n");
     return 1;
   }
-  ordered_json truth;
-  truth["lat_deg"] = lat_deg;
-  truth["lon_deg"] = lon_deg;
-  truth["h_m"] = h_m;
-  truth["calibration"] = calibration_json(scene.calibration);
+  const ordered_json truth = host::truth_json(lat_deg, lon_deg, h_m, scene.calibration);
   if (!write_atomically(log_path, log) || !write_atomically(truth_path, truth.dump(2) + "\n")) {
     return 1;
   }
