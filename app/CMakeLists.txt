@@ -1,5 +1,6 @@
 # The superloop firmware (MCU) and the host tools.
 add_subdirectory(protocol)
+add_subdirectory(settings)
 if(DSS_TARGET_MCU)
   add_executable(dss-firmware.elf
     firmware/selftest_main.cpp

@@ -3,9 +3,8 @@
 add_library(dss_protocol STATIC
   cobs.cpp
   commands.cpp
-  crc32c.cpp
   frame.cpp
   messages.cpp
   settings.cpp)
 target_include_directories(dss_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(dss_protocol PRIVATE dss_warnings dss_firmware_codegen)
+target_link_libraries(dss_protocol PUBLIC dss_hal PRIVATE dss_warnings dss_firmware_codegen)

@@ -1,0 +1,121 @@
+#pragma once
+// Power-fail-safe settings on any hal::BlockStorage: two slots (blocks 0 and 1), each holding
+//   u16 format (= 1) | u32 sequence | settings record (protocol/settings.hpp)
+// inside the block layer's CRC-32C record. save() always writes the slot NOT in use, with the
+// next sequence number, and only then switches to it; so a power cut during a write tears at
+// most the slot being written, and load() falls back to the other (older, intact) one. Loaded
+// settings are range-checked like commands: a record that passes its CRC but holds a value out
+// of range is refused too. Sequence numbers compare with serial-number arithmetic (wrap-safe).
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "hal/block_storage.hpp"
+#include "protocol/byte_io.hpp"
+#include "protocol/settings.hpp"
+
+namespace dss::settings {
+
+inline constexpr std::uint16_t kRecordFormat = 1;
+inline constexpr std::size_t kRecordSize = 2 + 4 + protocol::encoded_size<protocol::Settings>();
+
+enum class LoadSource : std::uint8_t { kDefaults, kSlot0, kSlot1 };
+
+struct LoadReport {
+  LoadSource source = LoadSource::kDefaults;
+  std::uint8_t corrupt_slots = 0;  // slots holding something that failed a check (torn, rotten)
+  std::uint8_t blank_slots = 0;
+  hal::StorageStatus last_error = hal::StorageStatus::kOk;  // of a failing slot, kOk if none
+};
+
+template <hal::BlockStorage Storage>
+class SettingsStore {
+ public:
+  explicit SettingsStore(Storage& storage) : storage_(storage) {}
+
+  // Reads both slots and keeps the newer valid one (defaults when neither is). Never fails:
+  // what went wrong is in the report.
+  LoadReport load(protocol::Settings& out) {
+    LoadReport rep;
+    Slot s[2];
+    for (std::uint32_t b = 0; b < 2; ++b) {
+      s[b] = read_slot(b);
+      if (s[b].status == hal::StorageStatus::kBlank) {
+        ++rep.blank_slots;
+      } else if (!s[b].valid) {
+        ++rep.corrupt_slots;
+        rep.last_error = s[b].status == hal::StorageStatus::kOk ? hal::StorageStatus::kCorrupt
+                                                                 : s[b].status;
+      }
+    }
+    int pick = -1;
+    if (s[0].valid && s[1].valid) pick = newer(s[1].sequence, s[0].sequence) ? 1 : 0;
+    else if (s[0].valid) pick = 0;
+    else if (s[1].valid) pick = 1;
+    if (pick < 0) {
+      out = protocol::Settings{};
+      active_ = -1;
+      sequence_ = 0;
+      rep.source = LoadSource::kDefaults;
+      return rep;
+    }
+    out = s[pick].settings;
+    active_ = pick;
+    sequence_ = s[pick].sequence;
+    rep.source = pick == 0 ? LoadSource::kSlot0 : LoadSource::kSlot1;
+    return rep;
+  }
+
+  // Stores `s` in the other slot with the next sequence number. On any failure the slot in use
+  // and the sequence stay as they were.
+  hal::StorageStatus save(const protocol::Settings& s) {
+    std::uint8_t rec[kRecordSize];
+    protocol::ByteWriter w(rec, sizeof rec);
+    const std::uint32_t seq = sequence_ + 1u == 0u ? 1u : sequence_ + 1u;  // 0 means "never saved"
+    w.u16(kRecordFormat);
+    w.u32(seq);
+    const std::size_t n = protocol::write_settings(s, rec + w.size(), sizeof rec - w.size());
+    if (!w.ok() || n + 6 != kRecordSize) return hal::StorageStatus::kTooLarge;
+    const std::uint32_t target = active_ == 0 ? 1u : 0u;
+    const hal::StorageStatus st = storage_.write(target, std::span<const std::uint8_t>(rec, kRecordSize));
+    if (st != hal::StorageStatus::kOk) return st;
+    active_ = static_cast<int>(target);
+    sequence_ = seq;
+    return hal::StorageStatus::kOk;
+  }
+
+  std::uint32_t sequence() const { return sequence_; }  // 0: nothing stored yet
+  int active_slot() const { return active_; }           // -1: none
+
+ private:
+  struct Slot {
+    hal::StorageStatus status = hal::StorageStatus::kBlank;
+    bool valid = false;
+    std::uint32_t sequence = 0;
+    protocol::Settings settings;
+  };
+
+  static bool newer(std::uint32_t a, std::uint32_t b) {
+    return static_cast<std::int32_t>(a - b) > 0;
+  }
+
+  Slot read_slot(std::uint32_t block) {
+    Slot s;
+    std::uint8_t rec[kRecordSize];
+    std::size_t n = 0;
+    s.status = storage_.read(block, std::span<std::uint8_t>(rec, sizeof rec), n);
+    if (s.status != hal::StorageStatus::kOk || n != kRecordSize) return s;
+    protocol::ByteReader r(rec, 6);
+    const std::uint16_t format = r.u16();
+    s.sequence = r.u32();
+    if (format != kRecordFormat || s.sequence == 0) return s;
+    s.valid = protocol::read_settings(rec + 6, kRecordSize - 6, s.settings);
+    return s;
+  }
+
+  Storage& storage_;
+  int active_ = -1;
+  std::uint32_t sequence_ = 0;
+};
+
+}  // namespace dss::settings
