@@ -9,6 +9,12 @@ include(GoogleTest)
 
 # Each area adds its own test executable(s) in its folder.
 add_subdirectory(core)
+# Host-only areas (they need host libraries such as ERFA or generate data at build time).
+if(NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(catalog)
+  add_subdirectory(astro)
+  add_subdirectory(sim)
+endif()
 add_subdirectory(protocol)
 add_subdirectory(host)
 add_subdirectory(settings)
