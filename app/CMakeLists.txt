@@ -1,33 +1,44 @@
-# The superloop firmware (MCU) and the host tools.
+# The superloop firmware (MCU and host builds), its protocol and settings, and the host tools.
 add_subdirectory(protocol)
 add_subdirectory(settings)
-if(DSS_TARGET_MCU)
-  add_executable(dss-firmware.elf
-    firmware/selftest_main.cpp
-    ${PROJECT_SOURCE_DIR}/toolchain/startup_mps2_an500.c)
-  target_link_libraries(dss-firmware.elf PRIVATE dss_core dss_hal_mcu dss_warnings dss_firmware_codegen)
-  target_link_options(dss-firmware.elf PRIVATE -T${DSS_LINKER_SCRIPT}
-    -Wl,-Map=${CMAKE_BINARY_DIR}/bin/dss-firmware.map)
-  # Proof, not promise: the image must not link an allocator. The check runs on every build.
-  add_custom_command(TARGET dss-firmware.elf POST_BUILD
-    COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DSIZE=${CMAKE_SIZE} -DELF=$<TARGET_FILE:dss-firmware.elf>
-            -P ${PROJECT_SOURCE_DIR}/toolchain/check_no_heap.cmake
-    VERBATIM)
 
-  # The on-board star catalog on the target: lookup and identification under QEMU, the same
-  # no-heap check, and the image's size with the table (the catalog's real flash cost).
-  add_executable(dss-catalog-selftest.elf
-    firmware/catalog_selftest_main.cpp
-    ${PROJECT_SOURCE_DIR}/toolchain/startup_mps2_an500.c)
-  target_link_libraries(dss-catalog-selftest.elf PRIVATE dss_catalog_firmware dss_hal_mcu dss_warnings
-    dss_firmware_codegen)
-  target_link_options(dss-catalog-selftest.elf PRIVATE -T${DSS_LINKER_SCRIPT}
-    -Wl,-Map=${CMAKE_BINARY_DIR}/bin/dss-catalog-selftest.map)
-  add_custom_command(TARGET dss-catalog-selftest.elf POST_BUILD
-    COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DSIZE=${CMAKE_SIZE} -DELF=$<TARGET_FILE:dss-catalog-selftest.elf>
-            -P ${PROJECT_SOURCE_DIR}/toolchain/check_no_heap.cmake
-    VERBATIM)
+# The application core of the firmware (fix engine): firmware path, the same on every target.
+add_library(dss_firmware_app STATIC firmware/fix_engine.cpp)
+target_include_directories(dss_firmware_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dss_firmware_app PUBLIC dss_core dss_astro dss_catalog_firmware dss_drivers
+  dss_protocol dss_settings PRIVATE dss_warnings dss_firmware_codegen)
+
+if(DSS_TARGET_MCU)
+  # One bare-metal image per entry point, each linked with the start-up and the linker script,
+  # and each checked after the link: no allocator in the image (proof, not promise), sizes shown.
+  function(dss_add_mcu_image name)
+    add_executable(${name}.elf ${ARGN} ${PROJECT_SOURCE_DIR}/toolchain/startup_mps2_an500.c)
+    target_link_libraries(${name}.elf PRIVATE dss_hal_mcu dss_warnings dss_firmware_codegen)
+    target_link_options(${name}.elf PRIVATE -T${DSS_LINKER_SCRIPT}
+      -Wl,-Map=${CMAKE_BINARY_DIR}/bin/${name}.map)
+    add_custom_command(TARGET ${name}.elf POST_BUILD
+      COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DSIZE=${CMAKE_SIZE} -DELF=$<TARGET_FILE:${name}.elf>
+              -P ${PROJECT_SOURCE_DIR}/toolchain/check_no_heap.cmake
+      VERBATIM)
+  endfunction()
+
+  # The superloop firmware.
+  dss_add_mcu_image(dss-firmware firmware/main_mcu.cpp)
+  target_link_libraries(dss-firmware.elf PRIVATE dss_firmware_app)
+  # Replay build: solves a recorded frame (read through semihosting) for the instruction count.
+  dss_add_mcu_image(dss-replay firmware/replay_main.cpp)
+  target_link_libraries(dss-replay.elf PRIVATE dss_firmware_app)
+  # The core's self-test (one noise-free frame at a known site).
+  dss_add_mcu_image(dss-selftest firmware/selftest_main.cpp)
+  target_link_libraries(dss-selftest.elf PRIVATE dss_core)
+  # The on-board star catalog on the target: lookup and identification under QEMU, and the
+  # image's size with the table (the catalog's real flash cost).
+  dss_add_mcu_image(dss-catalog-selftest firmware/catalog_selftest_main.cpp)
+  target_link_libraries(dss-catalog-selftest.elf PRIVATE dss_catalog_firmware)
 else()
+  # The same superloop on a Linux host against the POSIX HAL (bench and rover use).
+  add_executable(dss-firmware-host firmware/main_host.cpp)
+  target_link_libraries(dss-firmware-host PRIVATE dss_firmware_app dss_hal_posix dss_warnings)
   add_subdirectory(host)
   if(DSS_HOST_TOOLS)
     add_subdirectory(tools)

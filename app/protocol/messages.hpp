@@ -81,8 +81,9 @@ inline constexpr std::uint16_t kStatusSettingsFromStorage = 1u << 2;
 inline constexpr std::uint16_t kStatusStorageFault = 1u << 3;
 inline constexpr std::uint16_t kStatusMoving = 1u << 4;
 inline constexpr std::uint16_t kStatusSettling = 1u << 5;
+inline constexpr std::uint16_t kStatusSlotRecovered = 1u << 6;  // a torn or corrupt slot was skipped at boot
 
-inline constexpr std::size_t kMaxSensorCounters = 16;
+inline constexpr std::size_t kMaxSensorCounters = 20;
 
 struct SensorHealth {
   SensorState state = SensorState::kNoData;

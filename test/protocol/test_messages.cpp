@@ -68,10 +68,10 @@ TEST(StatusMessage, RoundTripWithCounters) {
   for (int i = 0; i < 5; ++i) s.tracker.counters[i] = 1000u + static_cast<std::uint32_t>(i);
   s.inclinometer.state = SensorState::kStale;
   s.inclinometer.n_counters = kMaxSensorCounters;
-  s.inclinometer.counters[15] = 0xDEADBEEFu;
+  s.inclinometer.counters[19] = 0xDEADBEEFu;
   std::uint8_t buf[400];
   const std::size_t n = encode_status(s, buf, sizeof buf);
-  EXPECT_EQ(n, 80u + 2 + 5 * 4 + 2 + 16 * 4);
+  EXPECT_EQ(n, 80u + 2 + 5 * 4 + 2 + 20 * 4);
   StatusMessage back;
   ASSERT_TRUE(decode_status(buf, n, back));
   EXPECT_EQ(back.uptime_us, s.uptime_us);
@@ -79,7 +79,7 @@ TEST(StatusMessage, RoundTripWithCounters) {
   EXPECT_EQ(back.tracker.state, SensorState::kOk);
   EXPECT_EQ(back.tracker.n_counters, 5);
   EXPECT_EQ(back.tracker.counters[4], 1004u);
-  EXPECT_EQ(back.inclinometer.counters[15], 0xDEADBEEFu);
+  EXPECT_EQ(back.inclinometer.counters[19], 0xDEADBEEFu);
   EXPECT_FALSE(decode_status(buf, n - 1, back));
   buf[81] = 200;  // tracker counter count beyond the limit
   EXPECT_FALSE(decode_status(buf, n, back));

@@ -1,0 +1,56 @@
+#pragma once
+// Start-up options of the emulated board, read from the semihosting command line (QEMU's
+// `-append "..."`), as space-separated key=value words:
+//   storage=PATH        host file backing the settings store (default dss-settings.bin)
+//   chunk_delay_us=N    flash programming time per 32-byte chunk (default 0)
+//   frame=PATH          replay build: the recorded frame to solve
+// Unknown words are ignored. Parsing is allocation-free into fixed buffers.
+#include <cstddef>
+#include <cstdint>
+
+namespace dss::firmware {
+
+struct BoardOptions {
+  char storage[96] = "dss-settings.bin";
+  char frame[96] = "";
+  std::uint32_t chunk_delay_us = 0;
+};
+
+// Parses `cmdline` (NUL-terminated). Values too long for their buffer are ignored.
+inline void parse_board_options(const char* cmdline, BoardOptions& o) {
+  auto copy_value = [](const char* v, std::size_t n, char* dst, std::size_t cap) {
+    if (n + 1 > cap) return;
+    for (std::size_t i = 0; i < n; ++i) dst[i] = v[i];
+    dst[n] = '\0';
+  };
+  const char* p = cmdline;
+  while (*p) {
+    while (*p == ' ') ++p;
+    const char* word = p;
+    while (*p && *p != ' ') ++p;
+    const std::size_t len = static_cast<std::size_t>(p - word);
+    auto key_is = [&](const char* key, std::size_t& vlen) -> const char* {
+      std::size_t k = 0;
+      while (key[k] && k < len && word[k] == key[k]) ++k;
+      if (key[k] != '\0') return nullptr;
+      vlen = len - k;
+      return word + k;
+    };
+    std::size_t vlen = 0;
+    if (const char* v = key_is("storage=", vlen)) {
+      copy_value(v, vlen, o.storage, sizeof o.storage);
+    } else if (const char* f = key_is("frame=", vlen)) {
+      copy_value(f, vlen, o.frame, sizeof o.frame);
+    } else if (const char* d = key_is("chunk_delay_us=", vlen)) {
+      std::uint32_t n = 0;
+      bool ok = vlen > 0 && vlen <= 7;
+      for (std::size_t i = 0; ok && i < vlen; ++i) {
+        if (d[i] < '0' || d[i] > '9') ok = false;
+        else n = n * 10u + static_cast<std::uint32_t>(d[i] - '0');
+      }
+      if (ok) o.chunk_delay_us = n;
+    }
+  }
+}
+
+}  // namespace dss::firmware

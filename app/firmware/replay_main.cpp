@@ -1,0 +1,136 @@
+// dss-replay.elf: the fix engine on one recorded frame, for a deterministic instruction count.
+// Run with `qemu-system-arm ... -icount shift=0 -append "frame=PATH"`: one instruction is then
+// one nanosecond of virtual time, and TIMER0 (25 MHz) counts 40 instructions per tick. Reports
+// the first ("cold": full astronomy reduction + the diurnal-aberration iteration) and the
+// following ("warm": Earth-rotation fast path, the steady state at 2 Hz) fixes of the same frame
+// stamped 0.5 s apart, then the stack high-water mark, on UART0; exits 0 when every fix is valid.
+#include <cmath>
+#include <cstdint>
+
+#include "firmware/board_options.hpp"
+#include "firmware/fix_engine.hpp"
+#include "firmware/recorded_frame.hpp"
+#include "mcu/cmsdk_timer_clock.hpp"
+#include "mcu/cmsdk_uart.hpp"
+#include "mcu/semihosting.hpp"
+
+extern "C" std::uint32_t dss_stack_unused_bytes(void);
+extern "C" std::uint32_t dss_stack_size_bytes(void);
+
+namespace {
+
+using namespace dss;
+
+mcu::CmsdkUart g_uart0(mcu::kUart0Base);
+mcu::CmsdkTimerClock g_clock;
+firmware::FixEngine g_engine;
+firmware::RecordedFrame g_frame;
+std::uint8_t g_file[firmware::kMaxRecordedFrame];
+char g_cmdline[256];
+
+void put(const char* s) {
+  while (*s) {
+    if (g_uart0.try_write(static_cast<std::uint8_t>(*s))) ++s;
+  }
+}
+
+void put_int(std::int64_t v) {
+  char buf[24];
+  int n = 0;
+  const bool neg = v < 0;
+  std::uint64_t u = neg ? 0u - static_cast<std::uint64_t>(v) : static_cast<std::uint64_t>(v);
+  do {
+    buf[n++] = static_cast<char>('0' + u % 10u);
+    u /= 10u;
+  } while (u != 0u);
+  if (neg) buf[n++] = '-';
+  char out[24];
+  for (int i = 0; i < n; ++i) out[i] = buf[n - 1 - i];
+  out[n] = '\0';
+  put(out);
+}
+
+bool load_frame(const char* path) {
+  constexpr std::int32_t kSysOpen = 0x01, kSysRead = 0x06, kSysFlen = 0x0C, kSysClose = 0x02;
+  std::uint32_t open_block[3] = {static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(path)), 1u, 0u};
+  for (const char* p = path; *p; ++p) ++open_block[2];
+  const std::int32_t h = mcu::semihosting_call(kSysOpen, open_block);
+  if (h < 0) return false;
+  std::uint32_t h_block[1] = {static_cast<std::uint32_t>(h)};
+  const std::int32_t len = mcu::semihosting_call(kSysFlen, h_block);
+  bool ok = len > 0 && static_cast<std::size_t>(len) <= sizeof g_file;
+  if (ok) {
+    std::uint32_t rb[3] = {static_cast<std::uint32_t>(h),
+                           static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(g_file)),
+                           static_cast<std::uint32_t>(len)};
+    ok = mcu::semihosting_call(kSysRead, rb) == 0 &&
+         firmware::read_recorded_frame(g_file, static_cast<std::size_t>(len), g_frame);
+  }
+  mcu::semihosting_call(kSysClose, h_block);
+  return ok;
+}
+
+}  // namespace
+
+int main() {
+  g_clock.start();
+  g_uart0.enable();
+  std::uint32_t block[2] = {static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(g_cmdline)),
+                            sizeof g_cmdline - 1};
+  firmware::BoardOptions options;
+  if (mcu::semihosting_call(0x15, block) == 0) {
+    g_cmdline[block[1] < sizeof g_cmdline ? block[1] : sizeof g_cmdline - 1] = '\0';
+    firmware::parse_board_options(g_cmdline, options);
+  }
+  if (!load_frame(options.frame)) {
+    put("replay: cannot read the recorded frame (frame=PATH)\n");
+    return 2;
+  }
+  g_engine.configure(protocol::Settings{});
+  firmware::InclinometerSample incl;
+  incl.x_rad = g_frame.x_deg * kRadPerDeg;
+  incl.y_rad = g_frame.y_deg * kRadPerDeg;
+  incl.temp_c = g_frame.temp_c;
+  const firmware::FrameConditions cond{};
+  protocol::FixMessage fix;
+  constexpr int kWarmRuns = 8;
+  std::uint64_t cold_ticks = 0, warm_min = UINT64_MAX, warm_max = 0;
+  bool all_valid = true;
+  for (int run = 0; run <= kWarmRuns; ++run) {
+    st16rt::TrackerResult r = g_frame.tracker;
+    r.t_exposure_us += 500000LL * run;
+    const std::uint64_t t0 = g_clock.now_ticks();
+    const bool got = g_engine.add_frame(r, incl, cond, fix);
+    const std::uint64_t dt = g_clock.now_ticks() - t0;
+    all_valid = all_valid && got && (fix.flags & protocol::kFixValid);
+    if (run == 0) cold_ticks = dt;
+    else {
+      if (dt < warm_min) warm_min = dt;
+      if (dt > warm_max) warm_max = dt;
+    }
+  }
+  put("replay: n_stars=");
+  put_int(fix.n_stars);
+  put(" valid=");
+  put_int(all_valid ? 1 : 0);
+  put(" lat_udeg=");
+  put_int(std::llround(fix.lat_rad * kDegPerRad * 1e6));
+  put(" lon_udeg=");
+  put_int(std::llround(fix.lon_rad * kDegPerRad * 1e6));
+  put(" sigma_geo_m=");
+  put_int(std::llround(fix.sigma_geo_m));
+  put(" cold_instructions=");
+  put_int(static_cast<std::int64_t>(cold_ticks * 40u));
+  put(" warm_instructions=");
+  put_int(static_cast<std::int64_t>(warm_min * 40u));
+  put("-");
+  put_int(static_cast<std::int64_t>(warm_max * 40u));
+  put(" stack_used_bytes=");
+  put_int(dss_stack_size_bytes() - dss_stack_unused_bytes());
+  put(" astro_full=");
+  put_int(g_engine.counters().astro_full);
+  put(" astro_fast=");
+  put_int(g_engine.counters().astro_fast);
+  put("\n");
+  return all_valid ? 0 : 1;
+}
