@@ -32,7 +32,10 @@ struct OpenedPort {
   std::unique_ptr<hal::posix::TtyPort> tty;
   std::unique_ptr<hal::posix::TcpClientPort> client;
   std::unique_ptr<hal::posix::TcpServerPort> server;
-  std::unique_ptr<hal::ISerialPort> port;
+  std::unique_ptr<hal::SerialPortAdapter<hal::posix::TtyPort>> tty_adapter;
+  std::unique_ptr<hal::SerialPortAdapter<hal::posix::TcpClientPort>> client_adapter;
+  std::unique_ptr<hal::SerialPortAdapter<hal::posix::TcpServerPort>> server_adapter;
+  hal::ISerialPort* port = nullptr;
 };
 
 bool open_port(const std::string& spec, std::uint32_t baud, const char* what, OpenedPort& out) {
@@ -51,7 +54,8 @@ bool open_port(const std::string& spec, std::uint32_t baud, const char* what, Op
       std::fprintf(stderr, "dss-firmware-host: %s: bad address %s\n", what, spec.c_str());
       return false;
     }
-    out.port = std::make_unique<hal::SerialPortAdapter<hal::posix::TcpClientPort>>(*out.client);
+    out.client_adapter = std::make_unique<hal::SerialPortAdapter<hal::posix::TcpClientPort>>(*out.client);
+    out.port = out.client_adapter.get();
     return true;
   }
   if (spec.rfind("listen:", 0) == 0) {
@@ -62,7 +66,8 @@ bool open_port(const std::string& spec, std::uint32_t baud, const char* what, Op
     }
     std::printf("%s tcp 127.0.0.1:%u\n", what, out.server->port());
     std::fflush(stdout);
-    out.port = std::make_unique<hal::SerialPortAdapter<hal::posix::TcpServerPort>>(*out.server);
+    out.server_adapter = std::make_unique<hal::SerialPortAdapter<hal::posix::TcpServerPort>>(*out.server);
+    out.port = out.server_adapter.get();
     return true;
   }
   out.tty = std::make_unique<hal::posix::TtyPort>();
@@ -70,7 +75,8 @@ bool open_port(const std::string& spec, std::uint32_t baud, const char* what, Op
     std::fprintf(stderr, "dss-firmware-host: %s: cannot open %s\n", what, spec.c_str());
     return false;
   }
-  out.port = std::make_unique<hal::SerialPortAdapter<hal::posix::TtyPort>>(*out.tty);
+  out.tty_adapter = std::make_unique<hal::SerialPortAdapter<hal::posix::TtyPort>>(*out.tty);
+  out.port = out.tty_adapter.get();
   return true;
 }
 
