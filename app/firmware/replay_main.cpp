@@ -92,7 +92,7 @@ int main() {
   incl.y_rad = g_frame.y_deg * kRadPerDeg;
   incl.temp_c = g_frame.temp_c;
   const firmware::FrameConditions cond{};
-  protocol::FixMessage fix;
+  protocol::FixMessage fix, first;
   constexpr int kWarmRuns = 8;
   std::uint64_t cold_ticks = 0, warm_min = UINT64_MAX, warm_max = 0;
   bool all_valid = true;
@@ -103,22 +103,25 @@ int main() {
     const bool got = g_engine.add_frame(r, incl, cond, fix);
     const std::uint64_t dt = g_clock.now_ticks() - t0;
     all_valid = all_valid && got && (fix.flags & protocol::kFixValid);
-    if (run == 0) cold_ticks = dt;
+    if (run == 0) {
+      cold_ticks = dt;
+      first = fix;  // the frame at its own time (later runs re-stamp the same stars)
+    }
     else {
       if (dt < warm_min) warm_min = dt;
       if (dt > warm_max) warm_max = dt;
     }
   }
   put("replay: n_stars=");
-  put_int(fix.n_stars);
+  put_int(first.n_stars);
   put(" valid=");
   put_int(all_valid ? 1 : 0);
   put(" lat_udeg=");
-  put_int(std::llround(fix.lat_rad * kDegPerRad * 1e6));
+  put_int(std::llround(first.lat_rad * kDegPerRad * 1e6));
   put(" lon_udeg=");
-  put_int(std::llround(fix.lon_rad * kDegPerRad * 1e6));
+  put_int(std::llround(first.lon_rad * kDegPerRad * 1e6));
   put(" sigma_geo_m=");
-  put_int(std::llround(fix.sigma_geo_m));
+  put_int(std::llround(first.sigma_geo_m));
   put(" cold_instructions=");
   put_int(static_cast<std::int64_t>(cold_ticks * 40u));
   put(" warm_instructions=");

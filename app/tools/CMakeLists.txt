@@ -4,6 +4,10 @@ add_executable(dss
   dss_main.cpp
   cmd_decode.cpp
   cmd_demo.cpp
-  cmd_montecarlo.cpp)
+  cmd_montecarlo.cpp
+  cmd_record_frame.cpp)
 target_include_directories(dss PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(dss PRIVATE dss_host dss_sim dss_sim_catalog CLI11::CLI11 dss_warnings)
+target_link_libraries(dss PRIVATE dss_host dss_sim dss_sim_catalog dss_real_sky dss_drivers dss_protocol
+  CLI11::CLI11 dss_warnings)
+# The tracker emulated by the host tools reports stars the firmware's catalog holds.
+target_compile_definitions(dss PRIVATE DSS_FIRMWARE_CATALOG_VMAX=${DSS_FIRMWARE_CATALOG_VMAX})

@@ -19,6 +19,8 @@ constexpr Subcommand kSubcommands[] = {
      dss::tools::run_montecarlo},
     {"decode", "decode the firmware's frame stream (FILE or -) into fix and status lines",
      dss::tools::run_decode},
+    {"record-frame", "write one recorded frame of a simulated site for the firmware's replay build",
+     dss::tools::run_record_frame},
 };
 
 void usage(std::FILE* out) {

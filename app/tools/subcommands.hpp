@@ -6,5 +6,6 @@ namespace dss::tools {
 int run_demo(int argc, char** argv);
 int run_montecarlo(int argc, char** argv);
 int run_decode(int argc, char** argv);
+int run_record_frame(int argc, char** argv);
 
 }  // namespace dss::tools

@@ -1,0 +1,84 @@
+// `dss record-frame FILE`: one recorded frame for the firmware's replay build (dss-replay.elf):
+// the ST-16RT result record the tracker would send over a simulated site (the real sky down to
+// the firmware catalog's magnitude limit, apparent places, noise) and the inclinometer reading
+// paired with it, in the layout of app/firmware/recorded_frame.hpp.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <random>
+
+#include "core/frames.hpp"
+#include "core/inclinometer_model.hpp"
+#include "firmware/recorded_frame.hpp"
+#include "hil/real_sky.hpp"
+#include "sim/synthetic_frame.hpp"
+#include "tools/subcommands.hpp"
+
+namespace dss::tools {
+
+int run_record_frame(int argc, char** argv) {
+  CLI::App app{"Write one recorded frame (tracker record + inclinometer reading) of a simulated site."};
+  app.name("dss record-frame");
+  std::string path;
+  double lat_deg = 43.6577, lon_deg = -79.3788, heading_deg = 30.0, beta_deg = 1.5, gamma_deg = -0.8;
+  double sigma_star_arcsec = 7.2, sigma_incl_arcsec = 3.6;
+  std::int64_t t_utc_us = 1'622'520'720'000'000;
+  int stars = 10;
+  std::uint64_t seed = 1;
+  app.add_option("file", path, "output file")->required();
+  app.add_option("--lat-deg", lat_deg, "site geodetic latitude")->check(CLI::Range(-89.9, 89.9));
+  app.add_option("--lon-deg", lon_deg, "site east longitude")->check(CLI::Range(-180.0, 180.0));
+  app.add_option("--heading-deg", heading_deg, "azimuth of the inclinometer x axis");
+  app.add_option("--beta-deg", beta_deg, "inclinometer tilt beta")->check(CLI::Range(-45.0, 45.0));
+  app.add_option("--gamma-deg", gamma_deg, "inclinometer tilt gamma")->check(CLI::Range(-45.0, 45.0));
+  app.add_option("--t-utc-us", t_utc_us, "exposure time, us since 1970 (UTC)");
+  app.add_option("--stars", stars, "stars in the frame (the brightest in the field)")->check(CLI::Range(3, 64));
+  app.add_option("--sigma-star-arcsec", sigma_star_arcsec, "star direction noise per axis")->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--sigma-incl-arcsec", sigma_incl_arcsec, "inclinometer noise per axis")->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--seed", seed, "random seed");
+  CLI11_PARSE(app, argc, argv);
+
+  sim::SyntheticScene scene;
+  scene.lat_rad = lat_deg * kRadPerDeg;
+  scene.lon_rad = lon_deg * kRadPerDeg;
+  scene.heading_rad = heading_deg * kRadPerDeg;
+  scene.beta_rad = beta_deg * kRadPerDeg;
+  scene.gamma_rad = gamma_deg * kRadPerDeg;
+  const Mat3 c_fs = sim::scene_c_fs(scene);
+  std::mt19937_64 rng(seed);
+  hil::RealSkyConfig sky;
+  sky.mag_limit = DSS_FIRMWARE_CATALOG_VMAX;
+  sky.max_stars = stars;
+  sky.sigma_star_rad = sigma_star_arcsec * kRadPerArcsec;
+  const auto seen = hil::observe_real_sky(sky, t_utc_us, scene.lat_rad, scene.lon_rad, 0.0, c_fs, rng);
+  if (static_cast<int>(seen.size()) < stars) {
+    std::fprintf(stderr, "dss record-frame: only %zu catalog stars in the field (asked for %d)\n",
+                 seen.size(), stars);
+    return 1;
+  }
+  firmware::RecordedFrame f;
+  f.tracker.t_exposure_us = t_utc_us;
+  f.tracker.exposure_us = 100000;
+  f.tracker.n_stars = seen.size();
+  for (std::size_t i = 0; i < seen.size(); ++i)
+    f.tracker.stars[i] = {seen[i].id, {seen[i].v_s.x(), seen[i].v_s.y(), seen[i].v_s.z()}, seen[i].mag};
+  const Vec3 g_a = (c_fs * scene.c_sa).transpose() * gravity_f_from_lat_lon(scene.lat_rad, scene.lon_rad);
+  double x = 0, y = 0;
+  angles_from_gravity_a(g_a, x, y);
+  std::normal_distribution<double> n(0.0, sigma_incl_arcsec * kRadPerArcsec);
+  f.x_deg = (x + n(rng)) * kDegPerRad;
+  f.y_deg = (y + n(rng)) * kDegPerRad;
+  f.temp_c = 20.0;
+  std::uint8_t buf[firmware::kMaxRecordedFrame];
+  const std::size_t len = firmware::write_recorded_frame(f, buf, sizeof buf);
+  std::FILE* out = len ? std::fopen(path.c_str(), "wb") : nullptr;
+  if (!out || std::fwrite(buf, 1, len, out) != len) {
+    std::fprintf(stderr, "dss record-frame: cannot write %s\n", path.c_str());
+    if (out) std::fclose(out);
+    return 1;
+  }
+  std::fclose(out);
+  std::fprintf(stderr, "dss record-frame: %zu stars, %zu bytes -> %s\n", seen.size(), len, path.c_str());
+  return 0;
+}
+
+}  // namespace dss::tools
