@@ -25,6 +25,7 @@ if(DSS_HOST_TOOLS)
 endif()
 if(NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(firmware)
+  add_subdirectory(hil)
 endif()
 add_subdirectory(fuzz)
 

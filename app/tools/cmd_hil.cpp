@@ -1,0 +1,387 @@
+// `dss hil`: the firmware in the loop. Starts the firmware (dss-firmware.elf in QEMU's
+// mps2-an500 by default, `--host` for dss-firmware-host), the ST-16RT and Tuff Tilt emulators on
+// its sensor UARTs (UART1, UART2) looking at a simulated site through the real sky, and the frame
+// decoder on its fix link (UART0); sets its time, noise and calibration over the command channel
+// and prints every line it sends (fix lines with their error against the truth) as they come.
+// Faults on every link on request: bytes dropped/flipped by the emulators, an inclinometer
+// unplugged and a stalled tracker for a while, bits flipped on the fix link, a corrupted command.
+#include <CLI/CLI.hpp>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/geodesy.hpp"
+#include "emulators/runner.hpp"
+#include "emulators/st16_device.hpp"
+#include "emulators/tilt_device.hpp"
+#include "hal/posix/fd_port.hpp"
+#include "hal/posix/tcp_port.hpp"
+#include "hil/real_sky_source.hpp"
+#include "host/frame_json.hpp"
+#include "protocol/commands.hpp"
+#include "protocol/frame.hpp"
+#include "tools/subcommands.hpp"
+
+extern char** environ;
+
+namespace dss::tools {
+
+namespace {
+
+struct HilOptions {
+  bool host = false;
+  std::string elf, firmware_host, raw_path, truth_path, storage;
+  int frames = 60;
+  double timeout_s = 0.0;
+  std::uint32_t chunk_delay_us = 0;
+  int pool = 1;
+  bool quiet_status = false;
+  // Scene.
+  double lat_deg = NAN, lon_deg = NAN, heading_deg = NAN, beta_deg = 1.5, gamma_deg = -0.8;
+  std::int64_t t0_utc_us = 1'622'520'720'000'000;
+  int stars = 10;
+  double sigma_star_arcsec = 7.2, sigma_incl_arcsec = 3.6;
+  std::uint64_t seed = 1;
+  // Faults.
+  double tracker_drop = 0, tracker_flip = 0, incl_drop = 0, incl_flip = 0, link_flip = 0;
+  double unplug_incl_at_s = -1, unplug_s = 5, stall_tracker_at_s = -1, stall_s = 3;
+  double corrupt_command_at_s = -1;
+};
+
+std::string dir_of(const std::string& p) {
+  const auto slash = p.rfind('/');
+  return slash == std::string::npos ? std::string(".") : p.substr(0, slash);
+}
+
+std::string self_dir() {
+  char buf[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return ".";
+  buf[n] = '\0';
+  return dir_of(buf);
+}
+
+pid_t spawn(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  const int rc = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  return rc == 0 ? pid : -1;
+}
+
+void stop_child(pid_t pid) {
+  if (pid <= 0) return;
+  ::kill(pid, SIGTERM);
+  for (int i = 0; i < 100; ++i) {
+    int st = 0;
+    if (::waitpid(pid, &st, WNOHANG) == pid) return;
+    ::usleep(10000);
+  }
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, nullptr, 0);
+}
+
+class CommandSender {
+ public:
+  explicit CommandSender(hal::posix::TcpServerPort& port) : port_(port) {}
+  void send(std::uint8_t id, const std::uint8_t* payload, std::size_t n, int flip_bit = -1) {
+    std::uint8_t wire[protocol::kMaxWireSize];
+    const std::size_t k = protocol::encode_frame(id, seq_++, payload, n, wire, sizeof wire);
+    if (flip_bit >= 0 && k > 2) wire[(k - 1) / 2] ^= static_cast<std::uint8_t>(1u << (flip_bit % 8));
+    pending_.insert(pending_.end(), wire, wire + k);
+  }
+  void flush() {
+    std::size_t off = 0;
+    hal::write_pending(port_, pending_, off);
+    pending_.erase(pending_.begin(), pending_.begin() + static_cast<long>(off));
+  }
+
+ private:
+  hal::posix::TcpServerPort& port_;
+  std::uint16_t seq_ = 0;
+  std::vector<std::uint8_t> pending_;
+};
+
+}  // namespace
+
+int run_hil(int argc, char** argv) {
+  CLI::App app{"Firmware in the loop: the firmware (QEMU or --host) with emulated sensors over a "
+               "simulated site; prints its fix and status lines live, with the error of each fix."};
+  app.name("dss hil");
+  HilOptions o;
+  app.add_flag("--host", o.host, "run the host build (dss-firmware-host) instead of QEMU");
+  app.add_option("--elf", o.elf, "firmware image (default: build/cortex-m7/bin/dss-firmware.elf)");
+  app.add_option("--firmware-host", o.firmware_host, "host build (default: beside this dss)");
+  app.add_option("--frames", o.frames, "stop after this many FIX frames")->check(CLI::Range(1, 1000000));
+  app.add_option("--timeout-s", o.timeout_s, "give up after this long (default 30 + 1.5 s per frame)");
+  app.add_option("--raw", o.raw_path, "save the exact bytes the firmware sent on its fix link");
+  app.add_option("--truth", o.truth_path, "write the simulated site as JSON");
+  app.add_option("--storage", o.storage, "settings file of the firmware (default: a fresh temporary file)");
+  app.add_option("--chunk-delay-us", o.chunk_delay_us, "emulated flash programming time per 32 bytes");
+  app.add_option("--pool", o.pool, "frames pooled per fix (SET_BATCH)")->check(CLI::Range(1, 16));
+  app.add_flag("--quiet-status", o.quiet_status, "do not print status lines");
+  app.add_option("--lat-deg", o.lat_deg, "site latitude (default: random from --seed)")->check(CLI::Range(-80.0, 80.0));
+  app.add_option("--lon-deg", o.lon_deg, "site longitude (default: random from --seed)")->check(CLI::Range(-180.0, 180.0));
+  app.add_option("--heading-deg", o.heading_deg, "azimuth of the inclinometer x axis (default: random)");
+  app.add_option("--beta-deg", o.beta_deg, "inclinometer tilt beta")->check(CLI::Range(-20.0, 20.0));
+  app.add_option("--gamma-deg", o.gamma_deg, "inclinometer tilt gamma")->check(CLI::Range(-20.0, 20.0));
+  app.add_option("--t0-utc-us", o.t0_utc_us, "scene UTC when the sensors start, us since 1970");
+  app.add_option("--stars", o.stars, "stars per tracker frame")->check(CLI::Range(3, 64));
+  app.add_option("--sigma-star-arcsec", o.sigma_star_arcsec, "star direction noise per axis")->check(CLI::Range(0.0, 600.0));
+  app.add_option("--sigma-incl-arcsec", o.sigma_incl_arcsec, "inclinometer noise per axis")->check(CLI::Range(0.0, 600.0));
+  app.add_option("--seed", o.seed, "scene random seed");
+  app.add_option("--tracker-drop", o.tracker_drop, "tracker link: probability a byte is dropped")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--tracker-flip", o.tracker_flip, "tracker link: probability a byte has a bit flipped")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--incl-drop", o.incl_drop, "inclinometer link: probability a byte is dropped")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--incl-flip", o.incl_flip, "inclinometer link: probability a byte has a bit flipped")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--link-flip", o.link_flip, "fix link: probability a byte reaches the decoder with a bit flipped")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--unplug-incl-at-s", o.unplug_incl_at_s, "unplug the inclinometer at this time");
+  app.add_option("--unplug-s", o.unplug_s, "for this long")->check(CLI::Range(0.0, 600.0));
+  app.add_option("--stall-tracker-at-s", o.stall_tracker_at_s, "stall the tracker at this time");
+  app.add_option("--stall-s", o.stall_s, "for this long")->check(CLI::Range(0.0, 600.0));
+  app.add_option("--corrupt-command-at-s", o.corrupt_command_at_s,
+                 "send a SET_CALIBRATION with a flipped bit at this time, then GET_SETTINGS");
+  app.get_formatter()->column_width(36);
+  CLI11_PARSE(app, argc, argv);
+
+  // The scene.
+  std::mt19937_64 rng(o.seed);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  if (std::isnan(o.lat_deg)) o.lat_deg = std::asin(1.6 * u01(rng) - 0.8) * kDegPerRad;
+  if (std::isnan(o.lon_deg)) o.lon_deg = 360.0 * u01(rng) - 180.0;
+  if (std::isnan(o.heading_deg)) o.heading_deg = 360.0 * u01(rng);
+  emu::SceneConfig sc;
+  sc.lat_deg = o.lat_deg;
+  sc.lon_deg = o.lon_deg;
+  sc.heading_deg = o.heading_deg;
+  sc.beta_deg = o.beta_deg;
+  sc.gamma_deg = o.gamma_deg;
+  sc.t0_utc_us = o.t0_utc_us;
+  sc.n_stars = o.stars;
+  sc.sigma_star_arcsec = o.sigma_star_arcsec;
+  sc.sigma_incl_arcsec = o.sigma_incl_arcsec;
+  sc.seed = o.seed;
+  hil::RealSkyConfig sky;
+  sky.mag_limit = DSS_FIRMWARE_CATALOG_VMAX;
+  sky.max_stars = o.stars;
+  sky.sigma_star_rad = o.sigma_star_arcsec * kRadPerArcsec;
+  const double lat_rad = o.lat_deg * kRadPerDeg, lon_rad = o.lon_deg * kRadPerDeg;
+  emu::SceneModel scene(sc, std::make_unique<hil::RealSkySource>(sky, lat_rad, lon_rad, 0.0));
+  emu::St16Device tracker_dev(scene);
+  emu::TiltDevice tilt_dev(scene);
+  if (!o.truth_path.empty()) {
+    std::ofstream t(o.truth_path);
+    t << nlohmann::json{{"lat_deg", o.lat_deg}, {"lon_deg", o.lon_deg}, {"h_m", 0.0}}.dump() << "\n";
+    if (!t) {
+      std::fprintf(stderr, "dss hil: cannot write %s\n", o.truth_path.c_str());
+      return 1;
+    }
+  }
+
+  // The three links: we listen, the firmware connects.
+  hal::posix::TcpServerPort link, tracker_port, incl_port;
+  if (link.listen(0) != hal::IoStatus::kOk || tracker_port.listen(0) != hal::IoStatus::kOk ||
+      incl_port.listen(0) != hal::IoStatus::kOk) {
+    std::fprintf(stderr, "dss hil: cannot listen on 127.0.0.1\n");
+    return 1;
+  }
+  hal::SerialPortAdapter<hal::posix::TcpServerPort> tracker_if(tracker_port), incl_if(incl_port);
+  emu::FaultConfig tf, inf;
+  tf.drop_byte = o.tracker_drop;
+  tf.flip_byte = o.tracker_flip;
+  tf.seed = o.seed * 3 + 1;
+  inf.drop_byte = o.incl_drop;
+  inf.flip_byte = o.incl_flip;
+  inf.seed = o.seed * 3 + 2;
+  emu::Runner tracker_run(tracker_dev, tracker_if, tf);
+  emu::Runner incl_run(tilt_dev, incl_if, inf);
+  tracker_run.hang_up = [&] { tracker_port.drop_client(); };
+  incl_run.hang_up = [&] { incl_port.drop_client(); };
+
+  std::string tmpdir;
+  if (o.storage.empty()) {
+    char tmpl[] = "/tmp/dss-hil-XXXXXX";
+    if (!::mkdtemp(tmpl)) {
+      std::fprintf(stderr, "dss hil: cannot create a temporary directory\n");
+      return 1;
+    }
+    tmpdir = tmpl;
+    o.storage = tmpdir + "/settings.bin";
+  }
+  const std::string bin = self_dir();
+  std::vector<std::string> cmd;
+  auto tcp = [](std::uint16_t p) { return "tcp:127.0.0.1:" + std::to_string(p); };
+  if (o.host) {
+    if (o.firmware_host.empty()) o.firmware_host = bin + "/dss-firmware-host";
+    cmd = {o.firmware_host, "--tracker", tcp(tracker_port.port()), "--inclinometer", tcp(incl_port.port()),
+           "--link", tcp(link.port()), "--storage", o.storage};
+  } else {
+    if (o.elf.empty()) o.elf = bin + "/../../cortex-m7/bin/dss-firmware.elf";
+    if (::access(o.elf.c_str(), R_OK) != 0) {
+      std::fprintf(stderr, "dss hil: no firmware image at %s (cmake --preset cortex-m7 && cmake --build build/cortex-m7)\n",
+                   o.elf.c_str());
+      return 1;
+    }
+    cmd = {"qemu-system-arm", "-M", "mps2-an500", "-display", "none", "-monitor", "none",
+           "-semihosting-config", "enable=on,target=native", "-kernel", o.elf,
+           "-serial", tcp(link.port()) + ",nodelay=on",
+           "-serial", tcp(tracker_port.port()) + ",nodelay=on,reconnect=1",
+           "-serial", tcp(incl_port.port()) + ",nodelay=on,reconnect=1",
+           "-append", "storage=" + o.storage + " chunk_delay_us=" + std::to_string(o.chunk_delay_us)};
+  }
+  std::signal(SIGPIPE, SIG_IGN);
+  const pid_t child = spawn(cmd);
+  if (child <= 0) {
+    std::fprintf(stderr, "dss hil: cannot start %s\n", cmd[0].c_str());
+    return 1;
+  }
+  std::fprintf(stderr, "dss hil: %s firmware, site lat %.6f lon %.6f deg, heading %.1f deg, %d stars, "
+               "sigma %.1f\"/%.1f\"\n", o.host ? "host" : "QEMU", o.lat_deg, o.lon_deg, o.heading_deg,
+               o.stars, o.sigma_star_arcsec, o.sigma_incl_arcsec);
+
+  std::FILE* raw = o.raw_path.empty() ? nullptr : std::fopen(o.raw_path.c_str(), "wb");
+  if (!o.raw_path.empty() && !raw) {
+    std::fprintf(stderr, "dss hil: cannot write %s\n", o.raw_path.c_str());
+    stop_child(child);
+    return 1;
+  }
+  int fixes = 0, valid = 0, within = 0;
+  double sum_sq = 0.0;
+  host::FrameStreamDecoder decoder(
+      [&](const nlohmann::ordered_json& line) {
+        nlohmann::ordered_json j = line;
+        if (j["type"] == "fix") {
+          ++fixes;
+          if (j["valid"] == true) {
+            const double e = great_circle_rad(j["lat_deg"].get<double>() * kRadPerDeg,
+                                              j["lon_deg"].get<double>() * kRadPerDeg, lat_rad, lon_rad) *
+                             mean_radius_m(kWgs84, lat_rad);
+            const double sigma = j["sigma_geo_m"].get<double>();
+            j["error_m"] = e;
+            j["within_3_sigma"] = e <= 3.0 * sigma;
+            ++valid;
+            if (e <= 3.0 * sigma) ++within;
+            sum_sq += e * e;
+          }
+        } else if (j["type"] == "status" && o.quiet_status) {
+          return;
+        }
+        std::fputs(j.dump().c_str(), stdout);
+        std::fputc('\n', stdout);
+        std::fflush(stdout);
+      },
+      [&](std::uint64_t offset, const std::string& what) {
+        std::fprintf(stderr, "dss hil: bad frame on the fix link (byte %llu): %s\n",
+                     static_cast<unsigned long long>(offset), what.c_str());
+      });
+
+  CommandSender commands(link);
+  const hal::posix::PosixClock clock;
+  const std::uint64_t t_start = clock.now_us();
+  const double timeout_s = o.timeout_s > 0 ? o.timeout_s : 30.0 + 1.5 * o.frames;
+  bool configured = false, corrupted = false, asked = false;
+  std::uint64_t corrupt_sent_us = 0;
+  std::mt19937_64 link_rng(o.seed * 3 + 3);
+  std::uniform_real_distribution<double> link_u(0.0, 1.0);
+  int rc = 0;
+  while (fixes < o.frames) {
+    const std::uint64_t now = clock.now_us();
+    const double t_s = static_cast<double>(now - t_start) * 1e-6;
+    if (t_s > timeout_s) {
+      std::fprintf(stderr, "dss hil: timeout after %.0f s with %d of %d fixes\n", t_s, fixes, o.frames);
+      rc = 1;
+      break;
+    }
+    int st = 0;
+    if (::waitpid(child, &st, WNOHANG) == child) {
+      std::fprintf(stderr, "dss hil: the firmware exited (status %d) after %d fixes\n", st, fixes);
+      rc = 1;
+      break;
+    }
+    const bool incl_unplugged = o.unplug_incl_at_s >= 0 && t_s >= o.unplug_incl_at_s &&
+                                t_s < o.unplug_incl_at_s + o.unplug_s;
+    const bool tracker_stalled = o.stall_tracker_at_s >= 0 && t_s >= o.stall_tracker_at_s &&
+                                 t_s < o.stall_tracker_at_s + o.stall_s;
+    if (!tracker_stalled) tracker_run.step(now);  // stalled: requests wait, replies come late
+    if (incl_unplugged) {
+      std::uint8_t sink[256];
+      while (incl_port.read(sink).count > 0) {  // an unplugged unit hears nothing, says nothing
+      }
+    } else {
+      incl_run.step(now);
+    }
+    std::uint8_t buf[1024];
+    for (;;) {
+      const hal::IoResult r = link.read(buf);
+      if (!r.ok() || r.count == 0) break;
+      if (raw) std::fwrite(buf, 1, r.count, raw);
+      if (o.link_flip > 0) {
+        for (std::size_t i = 0; i < r.count; ++i)
+          if (link_u(link_rng) < o.link_flip) buf[i] ^= static_cast<std::uint8_t>(1u << (link_rng() % 8));
+      }
+      decoder.push(buf, r.count);
+    }
+    if (!configured && link.has_client()) {
+      configured = true;
+      std::uint8_t p[protocol::kMaxPayload];
+      // The scene's UTC now (the emulators start their clocks with the firmware's first request).
+      protocol::encode_set_time(o.t0_utc_us + static_cast<std::int64_t>(now - t_start), p, sizeof p);
+      commands.send(protocol::kCmdSetTime, p, 8);
+      protocol::NoiseSettings noise{std::max(o.sigma_star_arcsec, 0.01), std::max(o.sigma_incl_arcsec, 0.01)};
+      commands.send(protocol::kCmdSetNoise, p, protocol::encode_group(noise, p, sizeof p));
+      // The emulated unit has no calibration errors: upload that (exact) calibration.
+      commands.send(protocol::kCmdSetCalibration, p, protocol::encode_group(protocol::CalibrationSettings{}, p, sizeof p));
+      protocol::BatchSettings batch;
+      batch.frames_per_fix = static_cast<std::uint8_t>(o.pool);
+      commands.send(protocol::kCmdSetBatch, p, protocol::encode_group(batch, p, sizeof p));
+      commands.send(protocol::kCmdGetSettings, p, 0);
+    }
+    if (configured && !corrupted && o.corrupt_command_at_s >= 0 && t_s >= o.corrupt_command_at_s) {
+      corrupted = true;
+      corrupt_sent_us = now;
+      protocol::CalibrationSettings bad;
+      bad.dt_s = 5.0;  // in range: only the corruption may stop it
+      std::uint8_t p[protocol::kMaxPayload];
+      commands.send(protocol::kCmdSetCalibration, p, protocol::encode_group(bad, p, sizeof p),
+                    static_cast<int>(o.seed % 8));
+    }
+    if (corrupted && !asked && now - corrupt_sent_us > 500'000) {
+      asked = true;
+      commands.send(protocol::kCmdGetSettings, nullptr, 0);
+    }
+    commands.flush();
+    ::usleep(200);
+  }
+  stop_child(child);
+  if (raw) std::fclose(raw);
+  if (!tmpdir.empty()) {
+    std::remove(o.storage.c_str());
+    ::rmdir(tmpdir.c_str());
+  }
+  std::fprintf(stderr,
+               "dss hil: %d fixes, %d valid, %d within 3 sigma; RMS error %.1f m; %llu bad frames on the "
+               "fix link; tracker faults: %u dropped, %u flipped; inclinometer: %u dropped, %u flipped\n",
+               fixes, valid, within, valid ? std::sqrt(sum_sq / valid) : 0.0,
+               static_cast<unsigned long long>(decoder.bad_frames()), tracker_run.faults().bytes_dropped,
+               tracker_run.faults().bytes_flipped, incl_run.faults().bytes_dropped,
+               incl_run.faults().bytes_flipped);
+  return rc;
+}
+
+}  // namespace dss::tools
