@@ -1,0 +1,186 @@
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "firmware/superloop.hpp"
+#include "hal/fake/fake_block_storage.hpp"
+#include "hal/fake/fake_serial_port.hpp"
+#include "protocol/commands.hpp"
+#include "protocol/frame.hpp"
+
+using namespace dss;
+using hal::fake::FakeBlockStorage;
+using hal::fake::FakeClock;
+using hal::fake::FakeSerialPort;
+
+namespace {
+
+using Loop = firmware::Superloop<FakeSerialPort, FakeSerialPort, FakeSerialPort, FakeClock, FakeBlockStorage>;
+
+struct Msg {
+  std::uint8_t id;
+  std::vector<std::uint8_t> payload;
+};
+
+// The board with silent sensors: only the command link and the clock move.
+struct Bench {
+  FakeSerialPort tracker, incl, link;
+  FakeClock clock;
+  FakeBlockStorage flash{2, 512};
+  Loop loop{tracker, incl, link, clock, flash};
+  protocol::FrameReceiver rx;
+  std::uint16_t seq = 0;
+
+  void send(std::uint8_t id, const std::uint8_t* p, std::size_t n, int corrupt_byte = -1) {
+    std::uint8_t wire[protocol::kMaxWireSize];
+    const std::size_t k = protocol::encode_frame(id, seq++, p, n, wire, sizeof wire);
+    if (corrupt_byte >= 0) wire[corrupt_byte] ^= 0x04;
+    link.push_rx(std::span<const std::uint8_t>(wire, k));
+  }
+  std::vector<Msg> run(int steps, std::uint64_t dt_us = 1000) {
+    for (int i = 0; i < steps; ++i) {
+      loop.step();
+      clock.advance_us(dt_us);
+    }
+    std::vector<Msg> out;
+    for (std::uint8_t b : link.take_tx())
+      if (rx.push(b) == protocol::RxEvent::kFrame)
+        out.push_back({rx.frame().message_id,
+                       std::vector<std::uint8_t>(rx.frame().payload, rx.frame().payload + rx.frame().payload_size)});
+    return out;
+  }
+};
+
+std::vector<std::uint8_t> settings_bytes(const protocol::Settings& s) {
+  std::vector<std::uint8_t> b(protocol::kMaxPayload);
+  b.resize(protocol::write_settings(s, b.data(), b.size()));
+  return b;
+}
+
+const Msg* find(const std::vector<Msg>& v, std::uint8_t id) {
+  for (const Msg& m : v)
+    if (m.id == id) return &m;
+  return nullptr;
+}
+
+}  // namespace
+
+TEST(Superloop, StatusOncePerSecondWithSilentSensors) {
+  Bench b;
+  b.loop.start();
+  const auto msgs = b.run(3500, 1000);  // 3.5 s of 1 ms iterations
+  int status = 0;
+  for (const Msg& m : msgs) {
+    ASSERT_EQ(m.id, protocol::kMsgStatus);
+    ++status;
+    protocol::StatusMessage s;
+    ASSERT_TRUE(protocol::decode_status(m.payload.data(), m.payload.size(), s));
+    EXPECT_EQ(s.tracker.n_counters, 20);
+    EXPECT_EQ(s.inclinometer.n_counters, 20);
+    EXPECT_TRUE(s.flags & protocol::kStatusDefaultCalibration);
+    EXPECT_FALSE(s.flags & protocol::kStatusTimeSet);
+  }
+  EXPECT_EQ(status, 4);  // at 0, 1, 2, 3 s
+  EXPECT_EQ(b.loop.counters().fixes_sent, 0u);
+  // The tracker driver asked (and is retrying); nothing blocked.
+  EXPECT_GT(b.tracker.tx().size(), 0u);
+}
+
+TEST(Superloop, AcceptedCommandIsStoredAckedAndSurvivesAReboot) {
+  Bench b;
+  b.loop.start();
+  protocol::CalibrationSettings cal;
+  cal.dt_s = 0.25;
+  cal.scale[0] = 1.002;
+  std::uint8_t p[protocol::kMaxPayload];
+  b.send(protocol::kCmdSetCalibration, p, protocol::encode_group(cal, p, sizeof p));
+  const auto msgs = b.run(10);
+  const Msg* ack = find(msgs, protocol::kMsgAck);
+  ASSERT_NE(ack, nullptr);
+  protocol::AckMessage a;
+  ASSERT_TRUE(protocol::decode_ack(ack->payload.data(), ack->payload.size(), a));
+  EXPECT_EQ(a.command_id, protocol::kCmdSetCalibration);
+  EXPECT_EQ(b.loop.settings().calibration.dt_s, 0.25);
+  EXPECT_EQ(b.loop.settings().calibration_set, 1);
+  const auto sb = settings_bytes(b.loop.settings());
+  EXPECT_EQ(a.settings_crc, protocol::crc32c(sb.data(), sb.size()));
+
+  Loop rebooted{b.tracker, b.incl, b.link, b.clock, b.flash};
+  rebooted.start();
+  EXPECT_EQ(rebooted.settings().calibration.dt_s, 0.25);
+  EXPECT_EQ(rebooted.settings().calibration.scale[0], 1.002);
+}
+
+TEST(Superloop, CorruptedOrOutOfRangeCommandIsNakedAndChangesNothing) {
+  Bench b;
+  b.loop.start();
+  const auto before = settings_bytes(b.loop.settings());
+  const int writes_before = b.flash.writes;
+  protocol::CalibrationSettings cal;
+  cal.dt_s = 5.0;
+  std::uint8_t p[protocol::kMaxPayload];
+  const std::size_t n = protocol::encode_group(cal, p, sizeof p);
+  b.send(protocol::kCmdSetCalibration, p, n, 30);  // one bit flipped on the wire
+  cal.dt_s = 600.0;                                // out of range (+-60 s)
+  b.send(protocol::kCmdSetCalibration, p, protocol::encode_group(cal, p, sizeof p));
+  b.send(0x1A, p, 0);                              // not a command we know
+  const auto msgs = b.run(20);
+  std::vector<protocol::NakMessage> naks;
+  for (const Msg& m : msgs) {
+    EXPECT_NE(m.id, protocol::kMsgAck);
+    if (m.id != protocol::kMsgNak) continue;
+    protocol::NakMessage k;
+    ASSERT_TRUE(protocol::decode_nak(m.payload.data(), m.payload.size(), k));
+    naks.push_back(k);
+  }
+  ASSERT_EQ(naks.size(), 3u);
+  EXPECT_EQ(naks[0].reason, static_cast<std::uint8_t>(protocol::NakReason::kBadCrc));
+  EXPECT_EQ(naks[1].reason, static_cast<std::uint8_t>(protocol::NakReason::kOutOfRange));
+  EXPECT_EQ(naks[1].field, 6);  // dt_s
+  EXPECT_EQ(naks[2].reason, static_cast<std::uint8_t>(protocol::NakReason::kUnknownCommand));
+  EXPECT_EQ(settings_bytes(b.loop.settings()), before);
+  EXPECT_EQ(b.flash.writes, writes_before);
+  EXPECT_EQ(b.loop.counters().commands_nak, 3u);
+}
+
+TEST(Superloop, FailedStoreIsNakedAndTheOldSettingsStay) {
+  Bench b;
+  b.loop.start();
+  b.flash.set_failing(true);
+  protocol::EopSettings eop;
+  eop.dut1_s = 0.1;
+  std::uint8_t p[protocol::kMaxPayload];
+  b.send(protocol::kCmdSetEop, p, protocol::encode_group(eop, p, sizeof p));
+  const auto msgs = b.run(10);
+  const Msg* nak = find(msgs, protocol::kMsgNak);
+  ASSERT_NE(nak, nullptr);
+  protocol::NakMessage k;
+  ASSERT_TRUE(protocol::decode_nak(nak->payload.data(), nak->payload.size(), k));
+  EXPECT_EQ(k.reason, static_cast<std::uint8_t>(protocol::NakReason::kStorageFailed));
+  EXPECT_EQ(b.loop.settings().eop.dut1_s, 0.0);
+}
+
+TEST(Superloop, GetSettingsAndSetTime) {
+  Bench b;
+  b.loop.start();
+  std::uint8_t p[16];
+  protocol::encode_set_time(1622520720000000LL, p, sizeof p);
+  b.send(protocol::kCmdSetTime, p, 8);
+  b.send(protocol::kCmdGetSettings, p, 0);
+  const auto msgs = b.run(1200);
+  const Msg* s = find(msgs, protocol::kMsgSettings);
+  ASSERT_NE(s, nullptr);
+  EXPECT_EQ(s->payload, settings_bytes(protocol::Settings{}));
+  // The STATUS after SET_TIME carries the time.
+  bool timed = false;
+  for (const Msg& m : msgs) {
+    if (m.id != protocol::kMsgStatus) continue;
+    protocol::StatusMessage st;
+    ASSERT_TRUE(protocol::decode_status(m.payload.data(), m.payload.size(), st));
+    if (st.flags & protocol::kStatusTimeSet) {
+      timed = true;
+      EXPECT_EQ(st.t_utc_us, 1622520720000000LL + static_cast<std::int64_t>(st.uptime_us));
+    }
+  }
+  EXPECT_TRUE(timed);
+}
