@@ -1,9 +1,11 @@
 #include "host/frame_json.hpp"
 
+#include <array>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
 
+#include "firmware/health_names.hpp"
 #include "host/fix_record.hpp"
 
 namespace dss::host {
@@ -33,11 +35,15 @@ std::string fix_error(const protocol::FixMessage& m) {
   return "no solution";
 }
 
-nlohmann::ordered_json health_json(const protocol::SensorHealth& h) {
+// Counters by name (the firmware's order, health_names.hpp); any beyond the known names by index.
+template <std::size_t N>
+nlohmann::ordered_json health_json(const protocol::SensorHealth& h,
+                                   const std::array<const char*, N>& names) {
   nlohmann::ordered_json j;
   j["state"] = protocol::to_string(h.state);
-  nlohmann::ordered_json c = nlohmann::ordered_json::array();
-  for (std::uint8_t i = 0; i < h.n_counters; ++i) c.push_back(h.counters[i]);
+  nlohmann::ordered_json c = nlohmann::ordered_json::object();
+  for (std::uint8_t i = 0; i < h.n_counters; ++i)
+    c[i < N ? std::string(names[i]) : "counter_" + std::to_string(i)] = h.counters[i];
   j["counters"] = c;
   return j;
 }
@@ -125,8 +131,8 @@ nlohmann::ordered_json status_to_json(const protocol::StatusMessage& m, std::uin
   j["link_bad_frames"] = m.link_bad_frames;
   j["link_tx_dropped"] = m.link_tx_dropped;
   j["stack_free_bytes"] = m.stack_free_bytes;
-  j["tracker"] = health_json(m.tracker);
-  j["inclinometer"] = health_json(m.inclinometer);
+  j["tracker"] = health_json(m.tracker, firmware::kTrackerCounterNames);
+  j["inclinometer"] = health_json(m.inclinometer, firmware::kInclinometerCounterNames);
   return j;
 }
 

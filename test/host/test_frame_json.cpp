@@ -92,7 +92,7 @@ TEST(FrameStreamDecoder, FixStatusUnknownAndBadFrames) {
   EXPECT_EQ(lines[1]["type"], "status");
   EXPECT_EQ(lines[1]["t"], "2021-06-01T04:12:00.000Z");
   EXPECT_EQ(lines[1]["tracker"]["state"], "stale");
-  EXPECT_EQ(lines[1]["tracker"]["counters"][1], 9);
+  EXPECT_EQ(lines[1]["tracker"]["counters"]["results"], 9);
   EXPECT_EQ(lines[2]["valid"], false);
   EXPECT_EQ(lines[2]["error"], "ill-conditioned star geometry");
   EXPECT_EQ(d.counts().unknown_ids, 1u);

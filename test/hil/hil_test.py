@@ -1,0 +1,107 @@
+#!/usr/bin/python3
+"""Firmware-in-the-loop acceptance tests, driving `dss hil` and checking the lines it prints.
+
+  hil_test.py DSS nominal [--host]  >= 60 frames at the paper's noise: every fix decodable and
+                                    valid, each within 3 sigma_geo of the truth, RMS <= 300 m
+  hil_test.py DSS faults            faults on every link: bytes dropped and flipped on both sensor
+                                    links, the inclinometer unplugged for 5 s, the tracker stalled
+                                    for 3 s, bits flipped on the fix link, a corrupted command; the
+                                    firmware keeps running, reports the faults in STATUS, flags or
+                                    skips the affected fixes, recovers, NAKs the command and
+                                    changes nothing
+"""
+import json
+import math
+import re
+import subprocess
+import sys
+
+
+def run(dss, args, timeout):
+    p = subprocess.run([dss, "hil", *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                       text=True, timeout=timeout)
+    sys.stderr.write(p.stderr)
+    lines = [json.loads(l) for l in p.stdout.splitlines() if l.strip()]
+    return p.returncode, lines, p.stderr
+
+
+def check(cond, what):
+    if not cond:
+        print(f"FAIL: {what}")
+        sys.exit(1)
+    print(f"ok: {what}")
+
+
+def nominal(dss, host):
+    args = ["--frames", "60", "--seed", "3", "--quiet-status"] + (["--host"] if host else [])
+    rc, lines, _ = run(dss, args, 200)
+    check(rc == 0, "dss hil ran to the end")
+    fixes = [l for l in lines if l["type"] == "fix"]
+    check(len(fixes) >= 60, f"{len(fixes)} fixes decoded (>= 60)")
+    check(all(f["valid"] for f in fixes), "every fix valid")
+    check(all(f["within_3_sigma"] for f in fixes),
+          "every fix within 3 sigma_geo of the truth (worst %.2f sigma)"
+          % max(f["error_m"] / f["sigma_geo_m"] for f in fixes))
+    rms = math.sqrt(sum(f["error_m"] ** 2 for f in fixes) / len(fixes))
+    check(rms <= 300.0, f"RMS error {rms:.1f} m <= 300 m")
+    check(not any(f["stale"] or f["moving"] for f in fixes), "no fix stale or moving")
+    acks = [l for l in lines if l["type"] == "ack"]
+    check(len(acks) >= 5, f"{len(acks)} commands acknowledged (time, noise, calibration, batch, get)")
+    settings = [l for l in lines if l["type"] == "settings"]
+    check(settings and settings[0]["calibration_set"], "the uploaded calibration is in use")
+    check(not any(f["default_calibration"] for f in fixes[2:]), "fixes no longer flag the default calibration")
+
+
+def faults(dss):
+    args = ["--frames", "80", "--seed", "5",
+            "--tracker-drop", "0.002", "--tracker-flip", "0.002",
+            "--incl-drop", "0.004", "--incl-flip", "0.004", "--link-flip", "0.0005",
+            "--unplug-incl-at-s", "12", "--unplug-s", "5",
+            "--stall-tracker-at-s", "26", "--stall-s", "3",
+            "--corrupt-command-at-s", "6"]
+    rc, lines, err = run(dss, args, 300)
+    check(rc == 0, "the firmware kept running through every fault (80 fixes)")
+    fixes = [l for l in lines if l["type"] == "fix"]
+    status = [l for l in lines if l["type"] == "status"]
+    good = [f for f in fixes if f["valid"] and not f["stale"]]
+    check(all(f["within_3_sigma"] for f in good), f"all {len(good)} valid, fresh fixes within 3 sigma_geo")
+    check(any(f["stale"] or not f["valid"] for f in fixes), "fixes during the unplug flagged stale or invalid")
+    check(all(f["valid"] and not f["stale"] for f in fixes[-8:]), "valid, fresh fixes again after recovery")
+    incl_states = [s["inclinometer"]["state"] for s in status]
+    check("stale" in incl_states, "STATUS reports the unplugged inclinometer")
+    last_stale = max(i for i, s in enumerate(incl_states) if s == "stale")
+    check("ok" in incl_states[last_stale:], "STATUS reports the inclinometer back")
+    trk_states = [s["tracker"]["state"] for s in status]
+    check(any(s != "ok" for s in trk_states[2:]), "STATUS reports the stalled tracker")
+    check(trk_states[-1] == "ok", "STATUS reports the tracker back")
+    last = status[-1]
+    tc, ic = last["tracker"]["counters"], last["inclinometer"]["counters"]
+    trk_link_errors = sum(tc[k] for k in ("link_crc_errors", "link_runts", "link_overlong",
+                                          "link_framing_errors", "fragment_errors", "bad_results"))
+    check(trk_link_errors > 0, f"tracker link errors counted ({trk_link_errors})")
+    check(tc["timeouts"] > 0 and tc["retries"] > 0,
+          f"tracker timeouts ({tc['timeouts']}) and retries ({tc['retries']}) counted")
+    incl_rejects = sum(ic[k] for k in ("rejected_replies", "line_checksum_errors", "line_format_errors"))
+    check(incl_rejects > 0, f"inclinometer bad replies counted ({incl_rejects})")
+    check(ic["timeouts"] > 0, f"inclinometer timeouts counted ({ic['timeouts']})")
+    m = re.search(r"(\d+) bad frames on the fix link", err)
+    check(m and int(m.group(1)) > 0, "bits flipped on the fix link were caught by the decoder")
+    naks = [l for l in lines if l["type"] == "nak"]
+    check(any(n["command"] in (0x13, 0xFF) and n["reason"] in ("bad_crc", "bad_framing") for n in naks),
+          "the corrupted command was NAKed")
+    settings = [l for l in lines if l["type"] == "settings"]
+    check(len(settings) >= 2, "settings read back before and after the corrupted command")
+    check(settings[-1]["calibration"] == settings[0]["calibration"], "the corrupted command changed nothing")
+    crcs = {s["settings_crc"] for s in status[1:]}
+    check(len(crcs) == 1, "settings CRC in STATUS unchanged through the run")
+
+
+if __name__ == "__main__":
+    dss, mode = sys.argv[1], sys.argv[2]
+    if mode == "nominal":
+        nominal(dss, "--host" in sys.argv[3:])
+    elif mode == "faults":
+        faults(dss)
+    else:
+        sys.exit(f"unknown mode {mode}")
+    print(f"hil {mode}: passed")
