@@ -23,6 +23,8 @@ constexpr Subcommand kSubcommands[] = {
      dss::tools::run_solve},
     {"probe", "read a star tracker or inclinometer (tty, tcp: or usb:) and print JSON lines",
      dss::tools::run_probe},
+    {"record-frame", "write one recorded frame of a simulated site for the firmware's replay build",
+     dss::tools::run_record_frame},
 };
 
 void usage(std::FILE* out) {
