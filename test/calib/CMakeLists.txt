@@ -7,7 +7,7 @@ add_executable(dss_calib_tests
   test_parameters.cpp
   test_calibrate.cpp
   test_result_json.cpp)
-target_link_libraries(dss_calib_tests PRIVATE dss_calib_testing GTest::gtest_main dss_warnings)
+target_link_libraries(dss_calib_tests PRIVATE dss_calib_testing dss_astro GTest::gtest_main dss_warnings)
 gtest_discover_tests(dss_calib_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # Monte Carlo over repeated campaigns: seconds, so it runs in the Release pass only.
@@ -27,3 +27,9 @@ add_test(NAME calib.plot_observability
   COMMAND sh -c "$<TARGET_FILE:dss_calib_synth> --articulate --frames 10 \"$0/art_campaign.json\" \"$0/art_result.json\" && /usr/bin/python3 \"$1/scripts/plot-observability\" \"$0/art_result.json\" -o \"$0/art_vt.png\" && test -s \"$0/art_vt.png\""
           ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(calib.plot_observability PROPERTIES LABELS slow TIMEOUT 120)
+
+# Table 5 on simulated campaigns (unmodelled inclinometer non-linearity, hold-out judged).
+add_executable(dss_calib_table5 table5_experiment.cpp)
+target_link_libraries(dss_calib_table5 PRIVATE dss_calib_testing dss_warnings)
+add_test(NAME calib.table5_shape COMMAND dss_calib_table5 --trials 3 --frames 10 --check)
+set_tests_properties(calib.table5_shape PROPERTIES LABELS slow TIMEOUT 300)

@@ -45,7 +45,7 @@ std::vector<Orientation> plan_orientations(const CampaignSpec& s, std::mt19937_6
     // Level, then tilted by tilt_deg toward four directions 90 deg apart, at each heading.
     const double t = s.tilt_deg * kRadPerDeg;
     for (int h = 0; h < 4; ++h) {
-      const double heading = h * 0.5 * kPi + jitter(rng);
+      const double heading = h * 0.5 * kPi + s.heading_offset_deg * kRadPerDeg + jitter(rng);
       out.push_back({heading, 0.1 * jitter(rng), 0.1 * jitter(rng)});
       for (int d = 0; d < 4; ++d) {
         const double az = (s.tilt_azimuth_deg + 90.0 * d) * kRadPerDeg + 0.1 * jitter(rng);
@@ -57,7 +57,10 @@ std::vector<Orientation> plan_orientations(const CampaignSpec& s, std::mt19937_6
   } else {
     std::uniform_real_distribution<double> level(-s.level_within_deg * kRadPerDeg,
                                                  s.level_within_deg * kRadPerDeg);
-    for (int h = 0; h < 6; ++h) out.push_back({h * kPi / 3.0 + jitter(rng), level(rng), level(rng)});
+    for (int h = 0; h < 6; ++h) {
+      out.push_back({h * kPi / 3.0 + s.heading_offset_deg * kRadPerDeg + jitter(rng), level(rng),
+                     level(rng)});
+    }
   }
   return out;
 }

@@ -28,6 +28,7 @@ struct CampaignSpec {
   // sub-sensors at once; 0 tilts one at a time, which leaves r_x2 and r_y1 (whose effect is of
   // the order theta_x theta_y) nearly unobservable.
   double tilt_azimuth_deg = 45.0;
+  double heading_offset_deg = 0.0;  // added to every heading (hold-out campaigns)
   double level_within_deg = 0.02;  // articulate: |tilt| bound per axis
   double temp_start_c = 19.0;
   double temp_drift_c = 2.0;       // linear drift over the campaign

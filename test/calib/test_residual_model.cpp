@@ -6,6 +6,7 @@
 
 #include "calib/calibrate.hpp"
 #include "calib/residual_model.hpp"
+#include "astro/earth_orientation.hpp"
 #include "core/frames.hpp"
 #include "core/inclinometer_model.hpp"
 #include "core/rotations.hpp"
@@ -97,5 +98,23 @@ TEST(ResidualModel, RawAnglesInvertTheCoreChain) {
     Vec3 back;
     ASSERT_EQ(gravity_a_from_reading({tx, ty, temp}, p.inclinometer(), back), Status::kOk);
     EXPECT_LT((back - g).norm(), 1e-14);
+  }
+}
+
+TEST(ResidualModel, TimingTurnMatchesTheAstronomyFastPath) {
+  // The same turn as astro::EarthOrientation::rotate_about_cip, with polar motion making the
+  // CIP differ from ITRS z by ~1.5 urad.
+  astro::EarthOrientation eo;
+  astro::JulianDate tt{2459367.0, 0.175}, ut1{2459367.0, 0.1746};
+  ASSERT_EQ(eo.compute(tt, ut1, astro::EarthOrientationParams{0.1, 0.2 * kRadPerArcsec,
+                                                             0.35 * kRadPerArcsec, 0, 0}),
+            Status::kOk);
+  const Vec3 p = eo.cip_axis_f();
+  EXPECT_GT((p - Vec3::UnitZ()).norm(), 1e-6);
+  const Vec3 s = Vec3(-0.2, 0.6, 0.77).normalized();
+  for (double angle : {1e-6, 3e-4, 0.02}) {
+    const Vec3 want = eo.rotate_about_cip(s, angle);
+    const Vec3T<double> got = advance_about_cip_t(s, p, angle / kEarthRateRadPerS);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(got.v[i], want(i), 1e-15) << angle;
   }
 }
