@@ -36,12 +36,13 @@ inline constexpr std::array<double, kNumParams> kPriorScale = {
     0.004 * kRadPerDeg, 0.004 * kRadPerDeg};
 
 // The box the fit stays in: beyond it the model's physics means nothing (a sub-sensor turned by
-// 3 deg, a scale off by 20 %, a clock off by 10 minutes). A parameter that ends on the box is
+// 3 deg, a scale off by 20 %, a clock off by a minute; inside the firmware's SET_CALIBRATION
+// ranges, so that any result can be uploaded). A parameter that ends on the box is
 // undetermined by the data, and reported so.
 inline constexpr std::array<double, kNumParams> kValidityLow = {
-    -0.05, -0.05, -0.05, -0.05, -0.05, -0.05, -600.0, -1e-3, 0.8, 0.8, -0.01, -0.01, -1e-3, -1e-3};
+    -0.05, -0.05, -0.05, -0.05, -0.05, -0.05, -60.0, -1e-3, 0.8, 0.8, -0.01, -0.01, -1e-3, -1e-3};
 inline constexpr std::array<double, kNumParams> kValidityHigh = {
-    0.05, 0.05, 0.05, 0.05, 0.05, 0.05, 600.0, 1e-3, 1.2, 1.2, 0.01, 0.01, 1e-3, 1e-3};
+    0.05, 0.05, 0.05, 0.05, 0.05, 0.05, 60.0, 1e-3, 1.2, 1.2, 0.01, 0.01, 1e-3, 1e-3};
 
 struct CalibrationParams {
   std::array<double, kNumParams> x{0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 0, 0, 0, 0};
