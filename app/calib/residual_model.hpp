@@ -78,21 +78,32 @@ Vec3T<T> gravity_f_t(double lat_site_rad, double lon_rad, const T& dphi_rad) {
   return Vec3T<T>{{-cl * cos(lat), -sl * cos(lat), -sin(lat)}};
 }
 
-// The frame's residuals e_i (dimensionless, eq. 14), one per star, written to e[0..n).
+// The frame's residuals e_i (dimensionless, eq. 14), one per star, written to e[0..n). The
+// turn about the CIP is applied to g_F instead of every star: (R s_F) . g_F = s_F . (R^T g_F),
+// with R^T the turn by +omega dt, so each star costs two dot products.
 template <typename T>
 void frame_residuals_t(const CalFrame& f, const CalSite& site, const Mat3& c_sa, double t_cal_c,
                        const T* p, T* e) {
+  using std::cos;
+  using std::sin;
   const Vec3T<T> g_a = gravity_a_t(f.incl, t_cal_c, p);
   T g_s[3];
   for (int r = 0; r < 3; ++r) {
     g_s[r] = c_sa(r, 0) * g_a.v[0] + c_sa(r, 1) * g_a.v[1] + c_sa(r, 2) * g_a.v[2];
   }
   const Vec3T<T> g_f = gravity_f_t(site.lat_rad, site.lon_rad, p[kDphi]);
+  const T a = kEarthRateRadPerS * p[kDt];  // R^T: +omega dt about the CIP (Rodrigues)
+  const T ca = cos(a), sa = sin(a);
+  const Vec3& k = f.cip_f;
+  const T kg = k.x() * g_f.v[0] + k.y() * g_f.v[1] + k.z() * g_f.v[2];
+  const T kxg[3] = {k.y() * g_f.v[2] - k.z() * g_f.v[1], k.z() * g_f.v[0] - k.x() * g_f.v[2],
+                    k.x() * g_f.v[1] - k.y() * g_f.v[0]};
+  T h[3];
+  for (int r = 0; r < 3; ++r) h[r] = g_f.v[r] * ca + kxg[r] * sa + k(r) * kg * (T(1.0) - ca);
   for (std::size_t i = 0; i < f.stars.size(); ++i) {
     const CalStar& s = f.stars[i];
-    const Vec3T<T> sf = advance_about_cip_t(s.s_f, f.cip_f, p[kDt]);
     const T meas = s.s_s.x() * g_s[0] + s.s_s.y() * g_s[1] + s.s_s.z() * g_s[2];
-    const T pred = sf.v[0] * g_f.v[0] + sf.v[1] * g_f.v[1] + sf.v[2] * g_f.v[2];
+    const T pred = s.s_f.x() * h[0] + s.s_f.y() * h[1] + s.s_f.z() * h[2];
     e[i] = meas - pred;
   }
 }

@@ -118,3 +118,24 @@ TEST(ResidualModel, TimingTurnMatchesTheAstronomyFastPath) {
     for (int i = 0; i < 3; ++i) EXPECT_NEAR(got.v[i], want(i), 1e-15) << angle;
   }
 }
+
+TEST(ResidualModel, FrameResidualsTurnEachStarAboutTheCip) {
+  // The per-frame form (turn applied to g_F) equals turning every star (advance_about_cip_t).
+  std::mt19937_64 rng(5);
+  synth::CampaignSpec spec;
+  spec.truth = synth::typical_errors();
+  spec.truth.x[kDt] = 4000.0;  // a large turn, so that the two forms are told apart
+  const Campaign c = synth::make_campaign(spec, rng);
+  const CalibrationParams& p = spec.truth;
+  const CalFrame& f = c.frames[7];
+  std::vector<double> e(f.stars.size());
+  frame_residuals_t(f, c.site, c.setup.c_sa, p.t_cal_c, p.x.data(), e.data());
+  const Vec3T<double> ga = gravity_a_t(f.incl, p.t_cal_c, p.x.data());
+  const Vec3 g_s = c.setup.c_sa * Vec3(ga.v[0], ga.v[1], ga.v[2]);
+  const Vec3T<double> gf = gravity_f_t(c.site.lat_rad, c.site.lon_rad, p.x[kDphi]);
+  for (std::size_t i = 0; i < f.stars.size(); ++i) {
+    const Vec3T<double> sf = advance_about_cip_t(f.stars[i].s_f, f.cip_f, p.x[kDt]);
+    const double want = f.stars[i].s_s.dot(g_s) - (sf.v[0] * gf.v[0] + sf.v[1] * gf.v[1] + sf.v[2] * gf.v[2]);
+    EXPECT_NEAR(e[i], want, 1e-15);
+  }
+}
