@@ -1,6 +1,6 @@
-add_library(dss_calib_testing STATIC synthetic_campaign.cpp)
+add_library(dss_calib_testing STATIC synthetic_campaign.cpp synthetic_log.cpp)
 target_include_directories(dss_calib_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dss_calib_testing PUBLIC dss_calib dss_sim PRIVATE dss_warnings)
+target_link_libraries(dss_calib_testing PUBLIC dss_calib dss_sim dss_astro PRIVATE dss_warnings)
 
 add_executable(dss_calib_tests
   test_residual_model.cpp

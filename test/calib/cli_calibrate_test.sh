@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# End to end: a synthetic strapdown and an articulate campaign written as observation logs
+# (dss_calib_synth --log, injected errors synth::typical_errors(), 7.2"/3.6" noise, temperature
+# drift, outlier stars), fitted by `dss calibrate`; checks every parameter within 3 sigma of the
+# injection, sigma_T within 25 % of the noise-alone prediction, the articulate flags, --omit,
+# the report file, the plot, and refused arguments.
+# usage: cli_calibrate_test.sh DSS DSS_CALIB_SYNTH SOURCE_DIR
+set -euo pipefail
+dss=$1 synth=$2 src=$3
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+site=43.6577,-79.3788,0
+py=/usr/bin/python3
+
+"$synth" --log --frames 5 --outliers 4 --seed 3 "$work/strap.jsonl" "$work/cfg.json"
+"$dss" calibrate --config "$work/cfg.json" --log "$work/strap.jsonl" --site "$site" \
+  --report "$work/strap.txt" > "$work/strap.json" 2> "$work/strap.err"
+grep -q "outlier stars gated" "$work/strap.err"
+grep -q "correlation of the fitted parameters" "$work/strap.txt"
+"$py" - "$work/strap.json" <<'PY'
+import json, math, sys
+r = json.load(open(sys.argv[1]))
+d = math.pi / 180
+truth = {"r_x": [0.05 * d, -0.03 * d, 0.04 * d], "r_y": [0.02 * d, -0.05 * d, -0.03 * d],
+         "dt_s": 0.3, "dphi_rad": math.pi / 648000, "S": [1 + 1e-3, 1 - 8e-4],
+         "K_S": [3e-4, -2e-4], "K_Z": [0.002 * d, -0.0015 * d]}
+assert list(r["calibration"]) == ["r_x", "r_y", "dt_s", "dphi_rad", "S", "K_S", "K_Z", "T_cal_c"]
+bad = []
+for k, t in truth.items():
+    fit, sig = r["calibration"][k], r["sigma"][k]
+    if not isinstance(t, list):
+        t, fit, sig = [t], [fit], [sig]
+    for i, (a, b, s) in enumerate(zip(t, fit, sig)):
+        if not (s > 0 and abs(a - b) < 3 * s):
+            bad.append(f"{k}[{i}]: fit {b:.6g} truth {a:.6g} sigma {s:.3g}")
+assert not bad, bad
+after = r["metrics"]["after"]
+ratio = after["sigma_T_m"] / after["predicted_sigma_T_m"]
+assert abs(ratio - 1) < 0.25, ratio
+assert r["metrics"]["before"]["sigma_T_m"] > 5 * after["sigma_T_m"]
+assert r["unobservable"] == [], r["unobservable"]
+assert len(r["svd"]["vt"]) == len(r["svd"]["singular_values"]) == len(r["svd"]["names"]) == 14
+print(f"strapdown: 14 parameters within 3 sigma, sigma_T {after['sigma_T_m']:.0f} m vs "
+      f"{after['predicted_sigma_T_m']:.0f} m predicted")
+PY
+
+"$synth" --log --articulate --frames 20 --seed 4 "$work/art.jsonl" "$work/cfg.json"
+"$dss" calibrate --config "$work/cfg.json" --log "$work/art.jsonl" --site "$site" \
+  > "$work/art.json" 2> "$work/art.err"
+"$py" - "$work/art.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+want = {"S_x", "S_y", "K_S_x", "K_S_y", "r_x2", "r_y1", "r_x3", "r_y3"}
+assert set(r["unobservable"]) == want, r["unobservable"]
+print("articulate: flagged", " ".join(sorted(r["unobservable"])))
+PY
+"$py" "$src/scripts/plot-observability" "$work/art.json" -o "$work/art.png"
+test -s "$work/art.png"
+
+"$dss" calibrate --config "$work/cfg.json" --log "$work/art.jsonl" --site "$site" \
+  --omit S,K_S,r_x2,r_y1,r_x3,r_y3 > "$work/art_omit.json" 2> /dev/null
+"$py" - "$work/art_omit.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["unobservable"] == [], r["unobservable"]
+assert r["sigma"]["S"] == [0, 0] and r["calibration"]["S"] == [1, 1]
+assert len(r["svd"]["names"]) == 6
+print("articulate --omit: nothing flagged, 6 parameters fitted")
+PY
+
+# Refused arguments: exit status 2 and a message naming the problem.
+if "$dss" calibrate --config "$work/cfg.json" --log "$work/art.jsonl" --site 91,0,0 2> "$work/e1"; then exit 1; fi
+grep -q "latitude" "$work/e1"
+if "$dss" calibrate --config "$work/cfg.json" --log "$work/art.jsonl" --site "$site" --fit r_z1 2> "$work/e2"; then exit 1; fi
+grep -q "r_z1" "$work/e2"
+if "$dss" calibrate --config "$work/cfg.json" --log "$work/missing.jsonl" --site "$site" 2> "$work/e3"; then exit 1; fi
+grep -q "missing.jsonl" "$work/e3"
+printf '{"t": "2021-06-01T04:12:00Z", "stars": [' > "$work/broken.jsonl"
+if "$dss" calibrate --config "$work/cfg.json" --log "$work/broken.jsonl" --site "$site" 2> "$work/e4"; then exit 1; fi
+grep -q "line 1" "$work/e4"
+echo "cli_calibrate_test: ok"
