@@ -88,6 +88,7 @@ class St16Driver {
   std::array<std::uint8_t, wire::kMaxResultBytes> rx_result_{};
   std::size_t rx_result_len_ = 0;
   std::uint8_t next_fragment_ = 0;
+  bool resyncing_ = false;
   TrackerResult result_{};
   St16Counters counters_{};
 };
@@ -106,6 +107,7 @@ void St16Driver<Port>::start_request(std::uint64_t now_us) {
   tx_off_ = 0;
   rx_result_len_ = 0;
   next_fragment_ = 0;
+  resyncing_ = false;
   deadline_us_ = now_us + cfg_.timeout_us;
   state_ = State::kSending;
 }
@@ -126,6 +128,7 @@ void St16Driver<Port>::attempt_failed(std::uint64_t now_us) {
     tx_off_ = 0;  // same frame, same B bit
     rx_result_len_ = 0;
     next_fragment_ = 0;
+    resyncing_ = false;
     deadline_us_ = now_us + cfg_.timeout_us;
     state_ = State::kSending;
     return;
@@ -151,11 +154,28 @@ void St16Driver<Port>::on_frame(const NspFrame& f, std::uint64_t now_us) {
     return;
   }
   const auto data = f.payload();
-  if (data.empty() || data[0] != next_fragment_ || data.size() - 1 > rx_result_.size() - rx_result_len_) {
+  const bool fits = !data.empty() && data.size() - 1 <= rx_result_.size() - rx_result_len_;
+  if (fits && data[0] == 0 && next_fragment_ != 0) {
+    // A new reply starts over an unfinished one (its fragments were lost): begin again.
     ++counters_.fragment_errors;
-    attempt_failed(now_us);
+    rx_result_len_ = 0;
+    next_fragment_ = 0;
+  }
+  if (!fits || data[0] != next_fragment_) {
+    // A fragment is missing. More fragments of this reply may still be on the wire: retrying now
+    // would mistake them for the retry's reply, so wait for the reply's final frame (or the
+    // timeout) and retry then.
+    if (!resyncing_) ++counters_.fragment_errors;
+    resyncing_ = true;
+    rx_result_len_ = 0;
+    next_fragment_ = 0;
+    if (f.poll_final()) {
+      resyncing_ = false;
+      attempt_failed(now_us);
+    }
     return;
   }
+  resyncing_ = false;
   for (std::size_t i = 1; i < data.size(); ++i) rx_result_[rx_result_len_++] = data[i];
   ++next_fragment_;
   if (!f.poll_final()) return;

@@ -12,6 +12,7 @@ namespace {
 using emu::SceneConfig;
 using emu::SceneModel;
 using emu::St16Device;
+using emu::append_result_frames;
 using hal::fake::FakeSerialPort;
 
 SceneConfig scene_cfg(int stars) {
@@ -162,6 +163,46 @@ TEST(St16Driver, ReplyWithTheWrongBBitIsStaleAndIgnored) {
   port.push_rx(bytes);
   drv.poll(3000);
   EXPECT_EQ(drv.counters().misaddressed, 1u);
+}
+
+TEST(St16Driver, AMissingFragmentWaitsForTheReplysFinalFrameThenRetries) {
+  FakeSerialPort port;
+  St16Config cfg;
+  cfg.max_retries = 1;
+  St16Driver<FakeSerialPort> drv(port, cfg);
+  drv.poll(0);
+  NspParser p;
+  bool b = false;
+  for (auto x : port.take_tx())
+    if (p.push(x) == NspEvent::kFrame) b = p.frame().b_bit();
+  TrackerResult r;
+  r.attitude_valid = true;
+  r.n_stars = 30;  // 652 bytes: fragments 0, 1, 2
+  for (std::size_t i = 0; i < r.n_stars; ++i) r.stars[i] = {static_cast<std::uint32_t>(i), {0, 0, 1}, 5.0};
+  std::array<std::uint8_t, wire::kMaxResultBytes> rec{};
+  const std::size_t n = encode_result(r, rec);
+  std::vector<std::uint8_t> bytes;
+  append_result_frames(cfg.host_address, cfg.tracker_address, b, std::span<const std::uint8_t>(rec.data(), n), bytes);
+  // Split the three frames and drop the middle one.
+  std::vector<std::vector<std::uint8_t>> frames;
+  for (std::size_t i = 0; i < bytes.size();) {
+    std::size_t j = i + 1;
+    while (bytes[j] != wire::kFend) ++j;
+    frames.emplace_back(bytes.begin() + static_cast<std::ptrdiff_t>(i), bytes.begin() + static_cast<std::ptrdiff_t>(j + 1));
+    i = j + 1;
+  }
+  ASSERT_EQ(frames.size(), 3u);
+  port.push_rx(frames[0]);
+  EXPECT_EQ(drv.poll(1000), St16Event::kNone);
+  EXPECT_TRUE(port.take_tx().empty());
+  port.push_rx(frames[2]);  // fragment 2 where 1 was due: final, so retry at once
+  EXPECT_EQ(drv.poll(2000), St16Event::kNone);
+  EXPECT_EQ(drv.counters().fragment_errors, 1u);
+  EXPECT_EQ(drv.counters().retries, 1u);
+  EXPECT_FALSE(port.take_tx().empty());
+  port.push_rx(bytes);  // the retry's complete reply
+  EXPECT_EQ(drv.poll(3000), St16Event::kResult);
+  EXPECT_EQ(drv.result().n_stars, 30u);
 }
 
 TEST(St16Driver, PartialWritesAndOneByteReadsStillDeliver) {
