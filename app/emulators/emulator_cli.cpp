@@ -37,6 +37,8 @@ void add_emulator_options(CLI::App& app, EmulatorOptions& o) {
   FaultConfig& f = o.faults;
   app.add_option("--drop-byte", f.drop_byte, "probability a byte is dropped")->check(CLI::Range(0.0, 1.0));
   app.add_option("--flip-byte", f.flip_byte, "probability a byte has a bit flipped")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--max-byte-faults", f.max_byte_faults_per_reply, "at most this many drops + flips per reply (0: no cap)")
+      ->check(CLI::Range(0, 1000000));
   app.add_option("--truncate", f.truncate_reply, "probability a reply is cut short")->check(CLI::Range(0.0, 1.0));
   app.add_option("--garbage", f.garbage_reply, "probability of wrong-baud garbage before a reply")->check(CLI::Range(0.0, 1.0));
   app.add_option("--stall", f.stall_reply, "probability a reply is held back --stall-us")->check(CLI::Range(0.0, 1.0));

@@ -1,5 +1,7 @@
 #include "emulators/faults.hpp"
 
+#include <cstdint>
+
 namespace dss::emu {
 
 std::vector<std::uint8_t> FaultInjector::wrong_baud_garbage(std::size_t n) {
@@ -26,13 +28,16 @@ std::vector<std::uint8_t> FaultInjector::corrupt(std::span<const std::uint8_t> r
     n = std::uniform_int_distribution<std::size_t>(1, n - 1)(rng_);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::uniform_int_distribution<int> bit(0, 7);
+  int budget = cfg_.max_byte_faults_per_reply > 0 ? cfg_.max_byte_faults_per_reply : INT32_MAX;
   for (std::size_t i = 0; i < n; ++i) {
-    if (cfg_.drop_byte > 0 && u(rng_) < cfg_.drop_byte) {
+    if (budget > 0 && cfg_.drop_byte > 0 && u(rng_) < cfg_.drop_byte) {
+      --budget;
       ++counters_.bytes_dropped;
       continue;
     }
     std::uint8_t b = reply[i];
-    if (cfg_.flip_byte > 0 && u(rng_) < cfg_.flip_byte) {
+    if (budget > 0 && cfg_.flip_byte > 0 && u(rng_) < cfg_.flip_byte) {
+      --budget;
       b = static_cast<std::uint8_t>(b ^ (1u << bit(rng_)));
       ++counters_.bytes_flipped;
     }

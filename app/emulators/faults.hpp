@@ -20,6 +20,7 @@ struct FaultConfig {
   double ignore_request = 0.0;   // per request: never answered
   double nak_reply = 0.0;        // per request (tracker): answered with a NAK
   double disconnect_reply = 0.0; // per reply: hang up instead of answering
+  int max_byte_faults_per_reply = 0;  // cap on drops + flips in one reply (0: none)
   std::uint64_t seed = 7;
 
   bool any() const {

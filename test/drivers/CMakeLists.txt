@@ -17,7 +17,12 @@ gtest_discover_tests(dss_driver_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS uni
 add_executable(dss_driver_pty_tests test_drivers_pty.cpp)
 target_link_libraries(dss_driver_pty_tests PRIVATE dss_drivers dss_emulators dss_hal_posix
   GTest::gtest_main dss_warnings)
-gtest_discover_tests(dss_driver_pty_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 120)
+# The fault-injection runs take several seconds each (timeouts are real time): label `slow`, so they
+# run in the Release pass of scripts/test and not under the sanitizers.
+gtest_discover_tests(dss_driver_pty_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Faulty*"
+  PROPERTIES LABELS unit TIMEOUT 120)
+gtest_discover_tests(dss_driver_pty_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "*Faulty*"
+  PROPERTIES LABELS slow TIMEOUT 120)
 # The MCU UART backend's logic, compiled for the host against a register block in RAM.
 target_sources(dss_driver_tests PRIVATE ${PROJECT_SOURCE_DIR}/hal/mcu/cmsdk_uart.cpp)
 target_include_directories(dss_driver_tests PRIVATE ${PROJECT_SOURCE_DIR}/hal)

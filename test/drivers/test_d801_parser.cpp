@@ -104,6 +104,27 @@ TEST(D801Parser, XdrWithAGoodChecksumButBadFieldsIsAFormatError) {
   }
 }
 
+// The protocol's own limit, stated so nobody relies on more: the NMEA XOR checksum detects every
+// single-byte error but not two flips of the same bit in one line.
+TEST(D801Parser, XorChecksumLimit) {
+  std::string line = "$YXXDR,A,-00.920,D,N,A,-00.210,D,E,C,030.045,C,T-N1212*57\r\n";
+  for (std::size_t i = 1; i < line.size() - 5; ++i) {  // every single flip is caught
+    for (int bit = 0; bit < 8; ++bit) {
+      std::string bad = line;
+      bad[i] = static_cast<char>(bad[i] ^ (1 << bit));
+      D801Parser p;
+      const auto ev = feed(p, bad);
+      EXPECT_EQ(p.counters().readings, 0u) << i << " " << bit;
+    }
+  }
+  std::string twice = line;
+  twice[13] ^= 0x01;  // -00.920 -> -00.830: '9' -> '8' and '2' -> '3'
+  twice[14] ^= 0x01;
+  D801Parser p;
+  ASSERT_EQ(feed(p, twice), std::vector<D801Event>{D801Event::kReading});
+  EXPECT_DOUBLE_EQ(p.reading().y_deg, -0.830);
+}
+
 TEST(D801Parser, ExactRangeLimitsAreAccepted) {
   D801Parser p;
   EXPECT_EQ(feed(p, "$050.000,-50.000,020.000,N1\r\n"), std::vector<D801Event>{D801Event::kReading});
