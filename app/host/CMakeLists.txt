@@ -3,7 +3,14 @@ find_package(nlohmann_json 3 REQUIRED)
 add_library(dss_host STATIC
   config.cpp
   fix_record.cpp
+  frame_json.cpp
   observation_log.cpp
   solve_pipeline.cpp)
 target_include_directories(dss_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(dss_host PUBLIC dss_core dss_astro nlohmann_json::nlohmann_json PRIVATE dss_warnings)
+target_link_libraries(dss_host PUBLIC dss_core dss_astro dss_protocol nlohmann_json::nlohmann_json
+  PRIVATE dss_warnings)
+
+# The built-in (host, V <= 9) catalog as the solve pipeline's star lookup. A target of its own so
+# that dss_host does not decide which catalog variant its users link.
+add_library(dss_host_catalog STATIC catalog_lookup.cpp)
+target_link_libraries(dss_host_catalog PUBLIC dss_host dss_catalog_host PRIVATE dss_warnings)

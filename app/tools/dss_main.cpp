@@ -15,6 +15,10 @@ struct Subcommand {
 constexpr Subcommand kSubcommands[] = {
     {"demo", "solve simulated frames at a random site and compare with the truth",
      dss::tools::run_demo},
+    {"montecarlo", "Monte Carlo of fix error vs the covariance model (paper Fig. 7-10), CSV out",
+     dss::tools::run_montecarlo},
+    {"decode", "decode the firmware's frame stream (FILE or -) into fix and status lines",
+     dss::tools::run_decode},
     {"solve", "solve an observation log for position (fix lines on stdout)",
      dss::tools::run_solve},
 };

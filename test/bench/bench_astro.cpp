@@ -1,15 +1,15 @@
 // Astronomy timings: one 10-star frame through the whole firmware-path pipeline with the fast
-// Earth-orientation path (catalog lookup, proper motion, parallax, deflection, aberration,
+// Earth-orientation path (lookup by id in the built-in catalog, proper motion, parallax, deflection, aberration,
 // rotation to F_F, refraction, inclinometer model, solve, covariance), and the full
 // reduction (ApparentPlace::prepare) on its own, with IAU 2000B and 2000A.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <array>
-#include <random>
 
 #include "astro/apparent_place.hpp"
 #include "astro/refraction.hpp"
+#include "catalog/catalog.hpp"
 #include "core/covariance.hpp"
 #include "core/elevation_solver.hpp"
 #include "core/frames.hpp"
@@ -25,50 +25,46 @@ constexpr std::int64_t kT0Us = 1622520720250000LL;  // 2021-06-01T04:12:00.250Z
 const EarthOrientationParams kEop{-0.18, 0.1 * kRadPerArcsec, 0.35 * kRadPerArcsec, 0, 0};
 constexpr double kLat = 43.6577 * kRadPerDeg, kLon = -79.3788 * kRadPerDeg;
 
-// Stand-in for the catalog's lookup by id: a sorted table and a binary search, the same work
-// as a packed-table lookup.
-struct Entry {
-  std::uint32_t id;
-  StarPlace place;
-};
-
 struct Frame {
-  std::array<Entry, 64> table{};
   std::array<std::uint32_t, 10> ids{};
   std::array<Vec3, 10> v_s{};
   InclinometerReading incl;
   Mat3 c_sa = Mat3::Identity();
 };
 
-// Ten catalogue stars in the field of a level tracker at the site, their apparent vectors
-// from the same chain (the timing does not depend on the values).
+StarPlace place_of(const catalog::CatalogEntry& e) {
+  return StarPlace{e.ra_rad, e.dec_rad, e.pmra_rad_per_yr, e.pmdec_rad_per_yr, e.parallax_rad};
+}
+
+// The ten brightest catalog stars within 7 deg of the boresight of a level tracker at the
+// site, and their apparent vectors from the same chain (the timing does not depend on them).
 Frame make_frame(const ApparentPlace& ap) {
   Frame f;
-  std::mt19937_64 rng(1);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   const Mat3 c_fs = c_fn_from_angles(kLon, kLat, 0.4) * c_ln_nominal().transpose();
   const Vec3 bore_i = ap.c_fi().transpose() * (c_fs * Vec3::UnitZ());
-  const double ra0 = std::atan2(bore_i.y(), bore_i.x()), dec0 = std::asin(bore_i.z());
-  for (int i = 0; i < 64; ++i) {
-    f.table[i].id = static_cast<std::uint32_t>(1000 + 37 * i);
-    f.table[i].place = StarPlace{ra0 + 0.12 * u(rng), dec0 + 0.1 * u(rng), 1e-7 * u(rng),
-                                 1e-7 * u(rng), 1e-8};
+  std::array<catalog::CatalogEntry, 10> best{};
+  int n = 0;
+  catalog::CatalogEntry e;
+  for (std::size_t i = 0; catalog::entry_at(i, e); ++i) {
+    const Vec3 u(std::cos(e.ra_rad) * std::cos(e.dec_rad), std::sin(e.ra_rad) * std::cos(e.dec_rad),
+                 std::sin(e.dec_rad));
+    if (u.dot(bore_i) < std::cos(7.0 * kRadPerDeg)) continue;
+    if (n < 10) {
+      best[static_cast<std::size_t>(n++)] = e;
+    } else {
+      auto faint = std::max_element(best.begin(), best.end(), [](const auto& a, const auto& b) {
+        return a.v_mag < b.v_mag;
+      });
+      if (e.v_mag < faint->v_mag) *faint = e;
+    }
   }
   const Refraction refraction(Atmosphere{1000.0, 10.0, 0.5, 0.6, RefractionModel::kRefco});
-  for (int k = 0; k < 10; ++k) {
-    const Entry& e = f.table[static_cast<std::size_t>(5 * k + 3)];
-    f.ids[static_cast<std::size_t>(k)] = e.id;
-    const Vec3 s_f = ap.star_f(e.place);
-    f.v_s[static_cast<std::size_t>(k)] = refraction.add(c_fs.transpose() * s_f, Vec3::UnitZ());
+  for (std::size_t k = 0; k < 10; ++k) {
+    f.ids[k] = best[k].id;
+    f.v_s[k] = refraction.add(c_fs.transpose() * ap.star_f(place_of(best[k])), Vec3::UnitZ());
   }
   f.incl = InclinometerReading{0.0, 0.0, 21.0};
   return f;
-}
-
-const StarPlace* find(const Frame& f, std::uint32_t id) {
-  const auto it = std::lower_bound(f.table.begin(), f.table.end(), id,
-                                   [](const Entry& e, std::uint32_t v) { return e.id < v; });
-  return (it != f.table.end() && it->id == id) ? &it->place : nullptr;
 }
 
 void BM_FramePipelineFastPath(benchmark::State& state) {
@@ -89,8 +85,10 @@ void BM_FramePipelineFastPath(benchmark::State& state) {
     batch.reset(10, 1);
     batch.set_gravity(0, g_s);
     for (int i = 0; i < 10; ++i) {
-      const StarPlace* p = find(frame, frame.ids[static_cast<std::size_t>(i)]);
-      batch.set_star(i, ap.star_f(*p), refraction.remove(frame.v_s[static_cast<std::size_t>(i)], -g_s), 0);
+      catalog::CatalogEntry e;
+      catalog::find_by_id(frame.ids[static_cast<std::size_t>(i)], e);
+      batch.set_star(i, ap.star_f(place_of(e)),
+                     refraction.remove(frame.v_s[static_cast<std::size_t>(i)], -g_s), 0);
     }
     GravitySolution sol;
     FixCovariance cov;
