@@ -4,6 +4,7 @@ add_library(dss_host STATIC
   config.cpp
   fix_record.cpp
   frame_json.cpp
+  leap_seconds_file.cpp
   observation_log.cpp
   solve_pipeline.cpp)
 target_include_directories(dss_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

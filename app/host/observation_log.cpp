@@ -164,7 +164,8 @@ bool parse_star(const json& js, std::size_t index, StarRecord& star, std::string
   return true;
 }
 
-bool parse_frame(const json& root, ObservationFrame& f, std::string& err) {
+bool parse_frame(const json& root, const astro::LeapSecondTable& table, ObservationFrame& f,
+                 std::string& err) {
   if (!root.is_object()) {
     err = "a frame must be a JSON object";
     return false;
@@ -175,7 +176,7 @@ bool parse_frame(const json& root, ObservationFrame& f, std::string& err) {
     return false;
   }
   f.t = t->get<std::string>();
-  if (!parse_iso8601_utc(f.t, f.utc)) {
+  if (!parse_iso8601_utc(f.t, f.utc, table)) {
     err = "t \"" + f.t + "\" is not ISO 8601 UTC (YYYY-MM-DDThh:mm:ss[.fff]Z)";
     return false;
   }
@@ -224,7 +225,8 @@ bool parse_frame(const json& root, ObservationFrame& f, std::string& err) {
 
 }  // namespace
 
-LogLineResult parse_observation_line(std::string_view line, int line_number) {
+LogLineResult parse_observation_line(std::string_view line, int line_number,
+                                     const astro::LeapSecondTable& table) {
   LogLineResult r;
   const std::string where = "line " + std::to_string(line_number) + ": ";
   json root;
@@ -241,7 +243,7 @@ LogLineResult parse_observation_line(std::string_view line, int line_number) {
   ObservationFrame f;
   f.line = line_number;
   std::string err;
-  if (!parse_frame(root, f, err)) {
+  if (!parse_frame(root, table, f, err)) {
     r.error = where + err;
     return r;
   }
@@ -254,7 +256,7 @@ bool ObservationLogReader::next(LogLineResult& out) {
   while (std::getline(in_, line)) {
     ++line_;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    out = parse_observation_line(line, line_);
+    out = parse_observation_line(line, line_, table_);
     if (!out.frame) ++malformed_;
     return true;
   }

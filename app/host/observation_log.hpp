@@ -51,13 +51,18 @@ struct LogLineResult {
   std::optional<std::string> t;           // the line's "t" if it could be read
 };
 
-// One line. Blank lines are the caller's to skip.
-LogLineResult parse_observation_line(std::string_view line, int line_number);
+// One line. Blank lines are the caller's to skip. `table` decides which days may have a
+// second 60.
+LogLineResult parse_observation_line(
+    std::string_view line, int line_number,
+    const astro::LeapSecondTable& table = astro::LeapSecondTable::builtin());
 
 // Reads a log stream line by line (blank lines skipped).
 class ObservationLogReader {
  public:
-  explicit ObservationLogReader(std::istream& in) : in_(in) {}
+  explicit ObservationLogReader(std::istream& in,
+                                const astro::LeapSecondTable& table = astro::LeapSecondTable::builtin())
+      : in_(in), table_(table) {}
   // False at the end of the stream. Otherwise `out` holds the next non-blank line's result.
   bool next(LogLineResult& out);
   int lines_read() const { return line_; }
@@ -65,6 +70,7 @@ class ObservationLogReader {
 
  private:
   std::istream& in_;
+  const astro::LeapSecondTable& table_;
   int line_ = 0;
   int malformed_ = 0;
 };

@@ -47,10 +47,13 @@ bool build_rows(std::span<const ObservationFrame* const> frames, const Config& c
   astro::ApparentPlaceOptions ap_options;
   ap_options.nutation = options.nutation;
   ap_options.diurnal_aberration = diurnal;
+  ap_options.leap_seconds = options.leap_seconds;
+  const astro::LeapSecondTable& leaps =
+      options.leap_seconds ? *options.leap_seconds : astro::LeapSecondTable::builtin();
 
   // Every time-dependent quantity is evaluated at t_stamped + dt (DESIGN.md §3).
   astro::UtcTime t0_eval;
-  if (astro::utc_plus_seconds(t0, config.dt_s, t0_eval) != Status::kOk) {
+  if (astro::utc_plus_seconds(t0, config.dt_s, t0_eval, leaps) != Status::kOk) {
     error = "time " + frames[0]->t + " is outside the leap-second table (before 1972)";
     return false;
   }
@@ -71,7 +74,7 @@ bool build_rows(std::span<const ObservationFrame* const> frames, const Config& c
       return false;
     }
     double offset_s = 0.0;
-    if (astro::utc_elapsed_s(t0, f.utc, offset_s) != Status::kOk) {
+    if (astro::utc_elapsed_s(t0, f.utc, offset_s, leaps) != Status::kOk) {
       error = where + "time outside the leap-second table";
       return false;
     }
@@ -82,7 +85,7 @@ bool build_rows(std::span<const ObservationFrame* const> frames, const Config& c
         ap.advance(offset_s);  // hold precession-nutation and polar motion, turn about the CIP
       } else {
         astro::UtcTime tk;
-        if (astro::utc_plus_seconds(f.utc, config.dt_s, tk) != Status::kOk ||
+        if (astro::utc_plus_seconds(f.utc, config.dt_s, tk, leaps) != Status::kOk ||
             ap.prepare(tk, config.eop, approx_lat_rad, approx_lon_rad, options.h_m, ap_options) !=
                 Status::kOk) {
           error = where + "apparent place failed";
@@ -300,7 +303,9 @@ FixRecord solve_frames(std::span<const ObservationFrame* const> frames, const Co
   rec.rms_residual_arcsec = fix.rms_rad * kArcsecPerRad;
   if (frames.size() > 1) {
     astro::UtcTime mean;
-    if (astro::utc_plus_seconds(frames[0]->utc, rows.mean_t_offset_s, mean) == Status::kOk) {
+    const astro::LeapSecondTable& leaps =
+        options.leap_seconds ? *options.leap_seconds : astro::LeapSecondTable::builtin();
+    if (astro::utc_plus_seconds(frames[0]->utc, rows.mean_t_offset_s, mean, leaps) == Status::kOk) {
       rec.t = format_iso8601_utc(mean);
     }
   }

@@ -40,6 +40,8 @@ struct PipelineOptions {
   // solved by host-side accumulation of the same sums (eq. 25 and the covariance) instead of
   // a StarBatch; the unit-norm option then does not apply.
   int max_batch_stars = kMaxStars;
+  // Leap seconds (TAI - UTC); nullptr = the built-in table.
+  const astro::LeapSecondTable* leap_seconds = nullptr;
 };
 
 struct PipelineCounters {

@@ -12,6 +12,7 @@
 #include "host/catalog_lookup.hpp"
 #include "host/config.hpp"
 #include "host/fix_record.hpp"
+#include "host/leap_seconds_file.hpp"
 #include "host/observation_log.hpp"
 #include "host/solve_pipeline.hpp"
 #include "tools/subcommands.hpp"
@@ -67,7 +68,7 @@ int run_solve(int argc, char** argv) {
       "Solve an observation log (JSON Lines, DESIGN.md §4) for position; one fix line per solve "
       "on stdout, messages and a summary on stderr."};
   app.name("dss solve");
-  std::string config_path, log_path, nutation = "2000b";
+  std::string config_path, log_path, nutation = "2000b", leap_seconds_path;
   int batch = 1;
   bool per_orientation = false, unit_norm = false, no_diurnal = false;
   double fast_path_max_s = 60.0, height_m = 0.0, identify_tolerance_arcsec = 120.0;
@@ -96,6 +97,9 @@ int run_solve(int argc, char** argv) {
                  "stars with neither ra/dec nor a catalog id are identified from q_si: nearest "
                  "catalog star (V <= 9) within this angle, magnitude-checked, ambiguous rejected")
       ->check(CLI::Range(0.1, 3600.0));
+  app.add_option("--leap-seconds", leap_seconds_path,
+                 "leap-second table in the IERS leap-seconds.list format (e.g. tzdata's "
+                 "/usr/share/zoneinfo/leap-seconds.list); default: the built-in table");
   app.get_formatter()->column_width(30);
   CLI11_PARSE(app, argc, argv);
 
@@ -104,6 +108,14 @@ int run_solve(int argc, char** argv) {
     const host::ConfigParseResult r = host::load_config_file(config_path, config);
     if (!r.ok) {
       std::fprintf(stderr, "dss solve: %s\n", r.error.c_str());
+      return 2;
+    }
+  }
+  astro::LeapSecondTable leap_table = astro::LeapSecondTable::builtin();
+  if (!leap_seconds_path.empty()) {
+    std::string error;
+    if (!host::load_leap_seconds_file(leap_seconds_path, leap_table, error)) {
+      std::fprintf(stderr, "dss solve: %s\n", error.c_str());
       return 2;
     }
   }
@@ -123,10 +135,11 @@ int run_solve(int argc, char** argv) {
   options.diurnal_iteration = !no_diurnal;
   options.fast_path_max_s = fast_path_max_s;
   options.h_m = height_m;
+  options.leap_seconds = &leap_table;
   host::CatalogLookup catalog(identify_tolerance_arcsec * kRadPerArcsec);
   options.lookup = catalog.function();
 
-  host::ObservationLogReader reader(*in);
+  host::ObservationLogReader reader(*in, leap_table);
   Counts counts;
   host::LogLineResult line;
   std::vector<std::unique_ptr<host::ObservationFrame>> keep;  // frames referenced by groups

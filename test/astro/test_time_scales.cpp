@@ -128,3 +128,13 @@ TEST(LeapSecondsList, MalformedLineIsReportedWithItsNumber) {
       parse_leap_seconds_list("2272060800 10\n2287785600 12\n", t);
   EXPECT_NE(r2.status, Status::kOk);
 }
+
+TEST(TimeScales, TdbMinusTtWithin20MicrosecondsOfEraDtdb) {
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> d(-15000.0, 15000.0);
+  for (int k = 0; k < 500; ++k) {
+    const JulianDate tt{kJulianDateJ2000, d(rng)};
+    // Geocentric (u = v = 0): ERFA's full Fairhead & Bretagnon series.
+    EXPECT_NEAR(tdb_minus_tt_s(tt), eraDtdb(tt.jd1, tt.jd2, 0.5, 0.0, 0.0, 0.0), 20e-6);
+  }
+}

@@ -56,3 +56,19 @@ TEST(HandwrittenLog, PerOrientationPoolsTheFramesOfOrientation3) {
   }
   EXPECT_TRUE(found) << run.stderr_text;
 }
+
+TEST(HandwrittenLog, LeapSecondFileFromTzdataGivesTheSameFixes) {
+  const std::string data = DSS_TEST_DATA;
+  const std::string tz = "/usr/share/zoneinfo/leap-seconds.list";
+  if (!std::ifstream(tz)) GTEST_SKIP() << "tzdata's leap-seconds.list is not installed";
+  const auto a = dss::test::run_dss("solve --log " + data + "/handwritten_log.jsonl");
+  const auto b = dss::test::run_dss("solve --log " + data + "/handwritten_log.jsonl --leap-seconds " + tz);
+  ASSERT_EQ(b.exit_code, 0) << b.stderr_text;
+  EXPECT_EQ(a.lines, b.lines);
+  dss::test::ScratchDir dir("dss_leapfile");
+  const auto bad = dss::test::run_dss("solve --log " + data + "/handwritten_log.jsonl --leap-seconds " +
+                                      dir.write("bad.list", "2272060800 10\n2287785600 x\n"));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.stderr_text.find("bad.list: line 2"), std::string::npos) << bad.stderr_text;
+  EXPECT_TRUE(bad.lines.empty());
+}
