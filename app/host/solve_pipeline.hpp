@@ -49,9 +49,9 @@ struct PipelineCounters {
   int stars_unidentified = 0;  // no ra/dec and no catalog match
 };
 
-// The batch for N frames (one solve) at an approximate observer position. `apparent` gets
-// the epoch context of the first frame. Fails (with a message) when a frame lacks what a
-// solve needs.
+// The batch for N frames (one solve) at an approximate observer position (for the diurnal
+// aberration). Fails (with a message) when a frame lacks what a solve needs or the frames do
+// not fit a StarBatch (solve_frames then pools them on the host instead).
 struct BatchBuild {
   StarBatch batch;
   double mean_t_offset_s = 0.0;  // mean of the frames' times relative to the first (SI s)

@@ -58,8 +58,8 @@ class ApparentPlace {
 
   // Fast path: this context moved by dt_s seconds: ERA advanced about the CIP, the
   // observer's velocity turned with the Earth; precession-nutation, polar motion, the Earth's
-  // orbital state and the proper-motion epoch held. Error vs the full reduction: see
-  // earth_orientation.hpp and the README (about 0.2 mas for 60 s, 4 mas for one hour).
+  // orbital state and the proper-motion epoch held. Error vs the full reduction (tested):
+  // <= 0.3 mas for 60 s, <= 3 mas for 10 min; C_FI alone: README, "Fast path".
   void advance(double dt_s);
 
   // Unit direction, in F_F, of the star as seen by the observer (airless).
