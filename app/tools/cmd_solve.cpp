@@ -9,8 +9,10 @@
 #include <map>
 #include <memory>
 
+#include "host/catalog_lookup.hpp"
 #include "host/config.hpp"
 #include "host/fix_record.hpp"
+#include "host/leap_seconds_file.hpp"
 #include "host/observation_log.hpp"
 #include "host/solve_pipeline.hpp"
 #include "tools/subcommands.hpp"
@@ -41,13 +43,20 @@ void emit_malformed(const host::LogLineResult& r, Counts& counts) {
 }
 
 void solve_group(const std::vector<const host::ObservationFrame*>& group, const host::Config& config,
-                 const host::PipelineOptions& options, Counts& counts) {
+                 const host::PipelineOptions& options, host::CatalogLookup& catalog, Counts& counts) {
   if (group.empty()) return;
+  // Candidates for identification move by their proper motion to the group's epoch.
+  catalog.begin_solve(static_cast<double>(group.front()->utc.t_utc_us - 946728000000000LL) /
+                      (86400e6 * 365.25));
   host::PipelineCounters pc;
   host::FixRecord fix = host::solve_frames(group, config, options, &pc);
   counts.stars_unidentified += pc.stars_unidentified;
   if (!fix.valid) {
-    std::fprintf(stderr, "dss solve: line %d: %s\n", group.front()->line, fix.error.c_str());
+    if (fix.error.rfind("line ", 0) == 0) {
+      std::fprintf(stderr, "dss solve: %s\n", fix.error.c_str());
+    } else {
+      std::fprintf(stderr, "dss solve: line %d: %s\n", group.front()->line, fix.error.c_str());
+    }
   }
   emit(fix, counts);
 }
@@ -59,10 +68,10 @@ int run_solve(int argc, char** argv) {
       "Solve an observation log (JSON Lines, DESIGN.md §4) for position; one fix line per solve "
       "on stdout, messages and a summary on stderr."};
   app.name("dss solve");
-  std::string config_path, log_path, nutation = "2000b";
+  std::string config_path, log_path, nutation = "2000b", leap_seconds_path;
   int batch = 1;
   bool per_orientation = false, unit_norm = false, no_diurnal = false;
-  double fast_path_max_s = 60.0, height_m = 0.0;
+  double fast_path_max_s = 60.0, height_m = 0.0, identify_tolerance_arcsec = 120.0;
   app.add_option("--config", config_path,
                  "configuration JSON (DESIGN.md §4); every field optional, omitted = defaults");
   app.add_option("--log", log_path, "observation log, JSON Lines ('-' = stdin)")->required();
@@ -84,6 +93,13 @@ int run_solve(int argc, char** argv) {
       ->check(CLI::Range(0.0, 86400.0));
   app.add_option("--height-m", height_m, "observer height above the ellipsoid (diurnal aberration)")
       ->check(CLI::Range(-1000.0, 100000.0));
+  app.add_option("--identify-tolerance-arcsec", identify_tolerance_arcsec,
+                 "stars with neither ra/dec nor a catalog id are identified from q_si: nearest "
+                 "catalog star (V <= 9) within this angle, magnitude-checked, ambiguous rejected")
+      ->check(CLI::Range(0.1, 3600.0));
+  app.add_option("--leap-seconds", leap_seconds_path,
+                 "leap-second table in the IERS leap-seconds.list format (e.g. tzdata's "
+                 "/usr/share/zoneinfo/leap-seconds.list); default: the built-in table");
   app.get_formatter()->column_width(30);
   CLI11_PARSE(app, argc, argv);
 
@@ -92,6 +108,14 @@ int run_solve(int argc, char** argv) {
     const host::ConfigParseResult r = host::load_config_file(config_path, config);
     if (!r.ok) {
       std::fprintf(stderr, "dss solve: %s\n", r.error.c_str());
+      return 2;
+    }
+  }
+  astro::LeapSecondTable leap_table = astro::LeapSecondTable::builtin();
+  if (!leap_seconds_path.empty()) {
+    std::string error;
+    if (!host::load_leap_seconds_file(leap_seconds_path, leap_table, error)) {
+      std::fprintf(stderr, "dss solve: %s\n", error.c_str());
       return 2;
     }
   }
@@ -111,8 +135,11 @@ int run_solve(int argc, char** argv) {
   options.diurnal_iteration = !no_diurnal;
   options.fast_path_max_s = fast_path_max_s;
   options.h_m = height_m;
+  options.leap_seconds = &leap_table;
+  host::CatalogLookup catalog(identify_tolerance_arcsec * kRadPerArcsec);
+  options.lookup = catalog.function();
 
-  host::ObservationLogReader reader(*in);
+  host::ObservationLogReader reader(*in, leap_table);
   Counts counts;
   host::LogLineResult line;
   std::vector<std::unique_ptr<host::ObservationFrame>> keep;  // frames referenced by groups
@@ -130,7 +157,7 @@ int run_solve(int argc, char** argv) {
     const host::ObservationFrame* f = keep.back().get();
     if (per_orientation) {
       if (!f->orientation) {
-        solve_group({f}, config, options, counts);
+        solve_group({f}, config, options, catalog, counts);
         keep.pop_back();
         continue;
       }
@@ -141,19 +168,28 @@ int run_solve(int argc, char** argv) {
     }
     group.push_back(f);
     if (static_cast<int>(group.size()) == batch) {
-      solve_group(group, config, options, counts);
+      solve_group(group, config, options, catalog, counts);
       group.clear();
       keep.clear();
     }
   }
-  solve_group(group, config, options, counts);  // a final, shorter batch
-  for (std::int32_t o : orientation_order) solve_group(by_orientation[o], config, options, counts);
+  solve_group(group, config, options, catalog, counts);  // a final, shorter batch
+  for (std::int32_t o : orientation_order) solve_group(by_orientation[o], config, options, catalog, counts);
 
   std::fprintf(stderr,
                "dss solve: %d lines, %d frames, %d malformed; %d fixes valid, %d invalid; "
-               "%d stars without catalog data\n",
+               "%d stars unidentified\n",
                reader.lines_read(), frames_read, reader.malformed(), counts.fixes_valid,
                counts.fixes_invalid, counts.stars_unidentified);
+  const host::CatalogLookupCounts& cc = catalog.counts();
+  using catalog::IdentifyStatus;
+  auto by = [&](IdentifyStatus st) { return cc.by_attitude[static_cast<std::size_t>(st)]; };
+  std::fprintf(stderr,
+               "dss solve: catalog: %d by id, %d unknown ids; by attitude: %d matched, %d "
+               "ambiguous, %d no match, %d magnitude mismatch; %d without q_si\n",
+               cc.by_id, cc.id_unknown, by(IdentifyStatus::kMatched),
+               by(IdentifyStatus::kAmbiguous), by(IdentifyStatus::kNoMatch),
+               by(IdentifyStatus::kMagnitudeMismatch), cc.no_attitude);
   return 0;
 }
 
