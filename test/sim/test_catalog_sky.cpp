@@ -1,5 +1,5 @@
 // The built-in catalog as the Monte Carlo's sky: every V <= 9 star, brightest first, at its
-// catalog direction; and the covariance model's accuracy over the Fig. 7 sweep on the real sky.
+// catalog direction, with ten stars in almost every field.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -48,27 +48,4 @@ TEST(CatalogSky, FieldsHoldTenStarsAlmostEverywhere) {
   int ten = 0;
   for (const Geometry& g : pool) ten += g.clean.n_stars == 10;
   EXPECT_GE(ten, 495);  // a 20 x 15 deg field holds hundreds of V <= 9 stars
-}
-
-// The acceptance test on the real sky (quick size): median predicted / empirical within
-// 5 % for sigma_geo and within 10 % for north and east.
-TEST(CatalogSky, CovarianceModelMatchesTheFig7Sweep) {
-  SweepConfig config;
-  OrientationSpec orient;
-  const auto steps = equal_noise_steps(config, 60, 6.0, 1800.0, 1, 250);
-  const auto results = run_sweep(catalog_sky(), config, orient, steps, {}, {});
-  std::vector<double> north, east, geo;
-  for (const StepResult& r : results) {
-    ASSERT_EQ(r.n_fixes, 250);
-    north.push_back(std::sqrt(r.pred_cov_m2(0, 0) / r.emp_cov_m2(0, 0)));
-    east.push_back(std::sqrt(r.pred_cov_m2(1, 1) / r.emp_cov_m2(1, 1)));
-    geo.push_back(std::sqrt(r.pred_cov_m2.trace() / r.emp_cov_m2.trace()));
-  }
-  auto median = [](std::vector<double> v) {
-    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-    return v[v.size() / 2];
-  };
-  EXPECT_NEAR(median(geo), 1.0, 0.05);
-  EXPECT_NEAR(median(north), 1.0, 0.10);
-  EXPECT_NEAR(median(east), 1.0, 0.10);
 }

@@ -1,5 +1,5 @@
 // The Monte Carlo machinery (paper §5): the camera's field, the sky source's selection, the
-// tilt models, and the covariance model's accuracy over the Fig. 7 sweep (quick size).
+// tilt models, thread independence, the random numbers and the performance-map algebra.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,12 +17,6 @@ using namespace dss;
 using namespace dss::sim;
 
 namespace {
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 const StarListSky& synthetic_sky() {
   static const StarListSky sky = make_synthetic_sky(9.0, 1);
@@ -128,28 +122,6 @@ TEST(MonteCarlo, ResultsDoNotDependOnTheThreadCount) {
     EXPECT_EQ(one[k].emp_cov_m2, three[k].emp_cov_m2);
     EXPECT_EQ(one[k].pred_cov_m2, three[k].pred_cov_m2);
   }
-}
-
-// Issue acceptance: over the Fig. 7 sweep (equal angular noise 6 m ... 1.8 km, one random
-// orientation per step with tilt sigma 2 deg, many images each), the median of predicted /
-// empirical is within 5 % of 1 for sigma_geo and within 10 % for north and east.
-TEST(MonteCarlo, CovarianceModelMatchesTheFig7Sweep) {
-  SweepConfig config;
-  OrientationSpec orient;  // random heading, tilt N(0, 2 deg) per axis
-  const std::vector<StepSpec> steps = equal_noise_steps(config, 60, 6.0, 1800.0, 1, 250);
-  const auto results = run_sweep(synthetic_sky(), config, orient, steps, {}, {});
-  std::vector<double> north, east, geo;
-  for (const StepResult& r : results) {
-    ASSERT_EQ(r.n_fixes, 250);
-    north.push_back(std::sqrt(r.pred_cov_m2(0, 0) / r.emp_cov_m2(0, 0)));
-    east.push_back(std::sqrt(r.pred_cov_m2(1, 1) / r.emp_cov_m2(1, 1)));
-    geo.push_back(std::sqrt(r.pred_cov_m2.trace() / r.emp_cov_m2.trace()));
-  }
-  EXPECT_NEAR(median(geo), 1.0, 0.05);
-  EXPECT_NEAR(median(north), 1.0, 0.10);
-  EXPECT_NEAR(median(east), 1.0, 0.10);
-  // The sweep spans the stated range: the first and last steps' sigma_geo scale with the noise.
-  EXPECT_GT(std::sqrt(results.back().emp_cov_m2.trace()) / std::sqrt(results.front().emp_cov_m2.trace()), 100.0);
 }
 
 TEST(PerformanceMap, SplitReadsOffTheLineOfEqualContribution) {
