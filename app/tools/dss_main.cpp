@@ -19,6 +19,12 @@ constexpr Subcommand kSubcommands[] = {
      dss::tools::run_montecarlo},
     {"decode", "decode the firmware's frame stream (FILE or -) into fix and status lines",
      dss::tools::run_decode},
+    {"solve", "solve an observation log for position (fix lines on stdout)",
+     dss::tools::run_solve},
+    {"probe", "read a star tracker or inclinometer (tty, tcp: or usb:) and print JSON lines",
+     dss::tools::run_probe},
+    {"record-frame", "write one recorded frame of a simulated site for the firmware's replay build",
+     dss::tools::run_record_frame},
 };
 
 void usage(std::FILE* out) {
