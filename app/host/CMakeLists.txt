@@ -9,3 +9,7 @@ add_library(dss_host STATIC
 target_include_directories(dss_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(dss_host PUBLIC dss_core dss_astro dss_protocol nlohmann_json::nlohmann_json
   PRIVATE dss_warnings)
+
+# `dss simulate`'s writers (observation log lines and truth file of a simulated sextant).
+add_library(dss_host_sim STATIC simulated_log.cpp)
+target_link_libraries(dss_host_sim PUBLIC dss_host dss_sim_scene PRIVATE dss_warnings)

@@ -17,6 +17,8 @@ constexpr Subcommand kSubcommands[] = {
      dss::tools::run_demo},
     {"montecarlo", "Monte Carlo of fix error vs the covariance model (paper Fig. 7-10), CSV out",
      dss::tools::run_montecarlo},
+    {"simulate", "write an observation log and truth file for a site, time span and orientation plan",
+     dss::tools::run_simulate},
     {"decode", "decode the firmware's frame stream (FILE or -) into fix and status lines",
      dss::tools::run_decode},
     {"solve", "solve an observation log for position (fix lines on stdout)",

@@ -5,6 +5,7 @@ namespace dss::tools {
 
 int run_demo(int argc, char** argv);
 int run_montecarlo(int argc, char** argv);
+int run_simulate(int argc, char** argv);
 int run_decode(int argc, char** argv);
 int run_solve(int argc, char** argv);
 int run_probe(int argc, char** argv);

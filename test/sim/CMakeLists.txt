@@ -17,3 +17,11 @@ gtest_discover_tests(dss_sim_catalog_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABEL
 add_executable(dss_sim_scene_tests test_scene_simulator.cpp)
 target_link_libraries(dss_sim_scene_tests PRIVATE dss_sim_scene GTest::gtest_main dss_warnings)
 gtest_discover_tests(dss_sim_scene_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+add_executable(dss_sim_log_tests test_simulated_log.cpp)
+target_link_libraries(dss_sim_log_tests PRIVATE dss_host_sim GTest::gtest_main dss_warnings)
+gtest_discover_tests(dss_sim_log_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+add_test(NAME cli_simulate
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_simulate_test.sh $<TARGET_FILE:dss>)
+set_tests_properties(cli_simulate PROPERTIES LABELS unit TIMEOUT 120)

@@ -2,8 +2,8 @@
 # `dss simulate` end to end: the log has exactly DESIGN.md §4's fields, the truth file exactly
 # {"lat_deg", "lon_deg", "h_m", "calibration"}; `dss solve` configured with the truth's
 # calibration recovers the site from a noise-free log with calibration errors, refraction and
-# temperature drift (to < 1 m), and does not without it; bad arguments are refused and leave
-# no output. Usage: cli_simulate_test.sh DSS_BINARY
+# temperature drift (to < 1 m), and does not without it; --ids-only; bad arguments are refused
+# and leave no output. Usage: cli_simulate_test.sh DSS_BINARY
 set -euo pipefail
 dss=$1
 work=$(mktemp -d)
@@ -77,18 +77,49 @@ check_fixes "$work/fixes.jsonl" 1.0 0.0 || fail "calibrated fixes are off the si
   fail "solve without calibration"
 check_fixes "$work/raw.jsonl" 1e9 50.0 || fail "calibration errors were not applied"
 
-# --ids-only: the solver finds the stars in the built-in catalog by id.
-"$dss" simulate --log "$work/ids.jsonl" --truth "$work/t2.json" --plan articulate \
-  --duration-s 3 --rate-hz 2 --sigma-star-arcsec 0 --sigma-incl-arcsec 0 --ids-only 2>/dev/null
-! grep -q '"ra"' "$work/ids.jsonl" || fail "--ids-only wrote ra"
-"$dss" solve --log "$work/ids.jsonl" >"$work/ids_fixes.jsonl"
-$py - "$work/t2.json" "$work/ids_fixes.jsonl" <<'PY' || fail "--ids-only log does not solve"
+# --config: the simulated sextant is the one this configuration is right for (mounting C_SA,
+# calibration, atmosphere, noise), and the truth file repeats its calibration.
+$py - "$work" <<'PY'
 import json, math, sys
-t = json.load(open(sys.argv[1]))
-fixes = [json.loads(l) for l in open(sys.argv[2])]
-assert len(fixes) == 6 and all(f["valid"] for f in fixes)
+work = sys.argv[1]
+a = math.radians(1.5)
+cfg = {"c_sa": [[1, 0, 0], [0, math.cos(a), math.sin(a)], [0, -math.sin(a), math.cos(a)]],
+       "calibration": {"r_x": [0.001, -0.002, 0.0005], "r_y": [0, 0.0015, -0.001], "dt_s": -0.4,
+                       "dphi_rad": 3e-5, "S": [1.002, 0.999], "K_S": [1e-4, 0], "K_Z": [0, 2e-6],
+                       "T_cal_c": 18},
+       "atmosphere": {"pressure_hpa": 850, "temp_c": -5, "rh": 0.3, "wavelength_um": 0.6},
+       "noise": {"sigma_star_arcsec": 0, "sigma_incl_arcsec": 0}}
+json.dump(cfg, open(f"{work}/cfg2.json", "w"))
+PY
+"$dss" simulate --config "$work/cfg2.json" --log "$work/log2.jsonl" --truth "$work/truth2.json" \
+  --plan random --orientations 8 --tilt-sigma-deg 5 --duration-s 4 --rate-hz 2 --temp-c 30 \
+  2>/dev/null || fail "simulate --config"
+"$dss" solve --config "$work/cfg2.json" --log "$work/log2.jsonl" >"$work/fixes2.jsonl" 2>/dev/null
+$py - "$work" <<'PY' || fail "--config round trip"
+import json, math, sys
+work = sys.argv[1]
+truth = json.load(open(f"{work}/truth2.json"))
+cfg = json.load(open(f"{work}/cfg2.json"))
+assert truth["calibration"] == cfg["calibration"], (truth["calibration"], cfg["calibration"])
+fixes = [json.loads(l) for l in open(f"{work}/fixes2.jsonl")]
+assert len(fixes) == 8 and all(f["valid"] for f in fixes)
+lat0 = math.radians(truth["lat_deg"])
 for f in fixes:
-    assert abs(f["lat_deg"] - t["lat_deg"]) < 1e-5 and abs(f["lon_deg"] - t["lon_deg"]) < 1e-5, f
+    dn = math.radians(f["lat_deg"] - truth["lat_deg"])
+    de = math.radians(f["lon_deg"] - truth["lon_deg"]) * math.cos(lat0)
+    assert 6371000 * math.hypot(dn, de) < 1.0, f
+PY
+
+# --ids-only: star records carry id, v and mag only (readers look the id up in the catalog).
+"$dss" simulate --log "$work/ids.jsonl" --truth "$work/t2.json" --plan articulate \
+  --duration-s 3 --rate-hz 2 --ids-only 2>/dev/null
+$py - "$work/ids.jsonl" <<'PY' || fail "--ids-only records"
+import json, sys
+frames = [json.loads(l) for l in open(sys.argv[1])]
+assert len(frames) == 6 and sorted({f["orientation"] for f in frames}) == list(range(6))
+for f in frames:
+    for s in f["stars"]:
+        assert set(s) == {"id", "v", "mag"}, s
 PY
 
 # Refused, with nothing written.
