@@ -97,7 +97,8 @@ Status SceneSimulator::frame(const astro::UtcTime& t_stamp, double elapsed_s,
     star.pmra_mas_per_yr = e.pmra_rad_per_yr * kMasPerRad;
     star.pmdec_mas_per_yr = e.pmdec_rad_per_yr * kMasPerRad;
     star.plx_mas = e.parallax_rad * kMasPerRad;
-    star.mag = static_cast<double>(e.v_mag);
+    // The catalog holds V to 0.01 mag as a float: write it as that decimal, not the float's tail.
+    star.mag = std::round(static_cast<double>(e.v_mag) * 100.0) / 100.0;
     f.stars.push_back(star);
   }
   if (f.stars.size() < 3) return Status::kTooFewStars;
