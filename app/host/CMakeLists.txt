@@ -15,3 +15,7 @@ target_link_libraries(dss_host PUBLIC dss_core dss_astro dss_protocol nlohmann_j
 # that dss_host does not decide which catalog variant its users link.
 add_library(dss_host_catalog STATIC catalog_lookup.cpp)
 target_link_libraries(dss_host_catalog PUBLIC dss_host dss_catalog_host PRIVATE dss_warnings)
+
+# `dss simulate`'s writers (observation log lines and truth file of a simulated sextant).
+add_library(dss_host_sim STATIC simulated_log.cpp)
+target_link_libraries(dss_host_sim PUBLIC dss_host dss_sim_scene PRIVATE dss_warnings)
