@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -263,6 +264,8 @@ int run_hil(int argc, char** argv) {
   }
   int fixes = 0, valid = 0, within = 0;
   double sum_sq = 0.0;
+  bool settings_after_corrupt = false;
+  int corrupt_asks_pending = 0;  // GET_SETTINGS sent after the corrupted command
   host::FrameStreamDecoder decoder(
       [&](const nlohmann::ordered_json& line) {
         nlohmann::ordered_json j = line;
@@ -281,6 +284,8 @@ int run_hil(int argc, char** argv) {
           }
         } else if (j["type"] == "status" && o.quiet_status) {
           return;
+        } else if (j["type"] == "settings" && corrupt_asks_pending > 0) {
+          settings_after_corrupt = true;
         }
         std::fputs(j.dump().c_str(), stdout);
         std::fputc('\n', stdout);
@@ -295,8 +300,9 @@ int run_hil(int argc, char** argv) {
   const hal::posix::PosixClock clock;
   const std::uint64_t t_start = clock.now_us();
   const double timeout_s = o.timeout_s > 0 ? o.timeout_s : 30.0 + 1.5 * o.frames;
-  bool configured = false, corrupted = false, asked = false;
-  std::uint64_t corrupt_sent_us = 0;
+  bool configured = false, corrupted = false;
+  int asks = 0;
+  std::uint64_t corrupt_sent_us = 0, last_ask_us = 0;
   std::mt19937_64 link_rng(o.seed * 3 + 3);
   std::uniform_real_distribution<double> link_u(0.0, 1.0);
   int rc = 0;
@@ -340,8 +346,8 @@ int run_hil(int argc, char** argv) {
     if (!configured && link.has_client()) {
       configured = true;
       std::uint8_t p[protocol::kMaxPayload];
-      // The scene's UTC now (the emulators start their clocks with the firmware's first request).
-      protocol::encode_set_time(o.t0_utc_us + static_cast<std::int64_t>(now - t_start), p, sizeof p);
+      // The tracker's UTC now (its clock starts at t0 with its first byte, or here).
+      protocol::encode_set_time(tracker_dev.utc_us(now, sc.t0_utc_us), p, sizeof p);
       commands.send(protocol::kCmdSetTime, p, 8);
       protocol::NoiseSettings noise{std::max(o.sigma_star_arcsec, 0.01), std::max(o.sigma_incl_arcsec, 0.01)};
       commands.send(protocol::kCmdSetNoise, p, protocol::encode_group(noise, p, sizeof p));
@@ -361,8 +367,12 @@ int run_hil(int argc, char** argv) {
       commands.send(protocol::kCmdSetCalibration, p, protocol::encode_group(bad, p, sizeof p),
                     static_cast<int>(o.seed % 8));
     }
-    if (corrupted && !asked && now - corrupt_sent_us > 500'000) {
-      asked = true;
+    // Read the settings back after it (again every second while the reply is lost on a faulty link).
+    if (corrupted && !settings_after_corrupt && asks < 10 && now - corrupt_sent_us > 500'000 &&
+        now - last_ask_us > 1'000'000) {
+      ++asks;
+      ++corrupt_asks_pending;
+      last_ask_us = now;
       commands.send(protocol::kCmdGetSettings, nullptr, 0);
     }
     commands.flush();
