@@ -264,8 +264,9 @@ int run_hil(int argc, char** argv) {
   }
   int fixes = 0, valid = 0, within = 0;
   double sum_sq = 0.0;
-  bool settings_after_corrupt = false;
-  int corrupt_asks_pending = 0;  // GET_SETTINGS sent after the corrupted command
+  // Settings read-backs wanted and seen: one after the configuration, one after the corrupted
+  // command; asked again every second while the reply is lost on a faulty link.
+  int settings_wanted = 0, settings_seen = 0;
   host::FrameStreamDecoder decoder(
       [&](const nlohmann::ordered_json& line) {
         nlohmann::ordered_json j = line;
@@ -284,8 +285,8 @@ int run_hil(int argc, char** argv) {
           }
         } else if (j["type"] == "status" && o.quiet_status) {
           return;
-        } else if (j["type"] == "settings" && corrupt_asks_pending > 0) {
-          settings_after_corrupt = true;
+        } else if (j["type"] == "settings") {
+          ++settings_seen;
         }
         std::fputs(j.dump().c_str(), stdout);
         std::fputc('\n', stdout);
@@ -356,22 +357,21 @@ int run_hil(int argc, char** argv) {
       protocol::BatchSettings batch;
       batch.frames_per_fix = static_cast<std::uint8_t>(o.pool);
       commands.send(protocol::kCmdSetBatch, p, protocol::encode_group(batch, p, sizeof p));
-      commands.send(protocol::kCmdGetSettings, p, 0);
+      settings_wanted = 1;
     }
     if (configured && !corrupted && o.corrupt_command_at_s >= 0 && t_s >= o.corrupt_command_at_s) {
       corrupted = true;
       corrupt_sent_us = now;
+      settings_wanted = settings_seen + 1;
       protocol::CalibrationSettings bad;
       bad.dt_s = 5.0;  // in range: only the corruption may stop it
       std::uint8_t p[protocol::kMaxPayload];
       commands.send(protocol::kCmdSetCalibration, p, protocol::encode_group(bad, p, sizeof p),
                     static_cast<int>(o.seed % 8));
     }
-    // Read the settings back after it (again every second while the reply is lost on a faulty link).
-    if (corrupted && !settings_after_corrupt && asks < 10 && now - corrupt_sent_us > 500'000 &&
-        now - last_ask_us > 1'000'000) {
+    if (settings_seen < settings_wanted && asks < 20 && now - last_ask_us > 1'000'000 &&
+        (!corrupted || now - corrupt_sent_us > 500'000)) {
       ++asks;
-      ++corrupt_asks_pending;
       last_ask_us = now;
       commands.send(protocol::kCmdGetSettings, nullptr, 0);
     }

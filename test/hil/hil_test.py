@@ -5,7 +5,7 @@
                                     valid, each within 3 sigma_geo of the truth, RMS <= 300 m
   hil_test.py DSS faults            faults on every link: bytes dropped and flipped on both sensor
                                     links, the inclinometer unplugged for 5 s, the tracker stalled
-                                    for 3 s, bits flipped on the fix link, a corrupted command; the
+                                    for 5 s, bits flipped on the fix link, a corrupted command; the
                                     firmware keeps running, reports the faults in STATUS, flags or
                                     skips the affected fixes, recovers, NAKs the command and
                                     changes nothing
@@ -59,14 +59,14 @@ def nominal(dss, host):
 
 
 def faults(dss):
-    args = ["--frames", "80", "--seed", "5",
+    args = ["--frames", "90", "--seed", "5",
             "--tracker-drop", "0.0005", "--tracker-flip", "0.0005",
             "--incl-drop", "0.001", "--incl-flip", "0.001", "--link-flip", "0.0005",
             "--unplug-incl-at-s", "12", "--unplug-s", "5",
-            "--stall-tracker-at-s", "26", "--stall-s", "3",
+            "--stall-tracker-at-s", "26", "--stall-s", "5",
             "--corrupt-command-at-s", "6"]
     rc, lines, err = run(dss, args, 300)
-    check(rc == 0, "the firmware kept running through every fault (80 fixes)")
+    check(rc == 0, "the firmware kept running through every fault (90 fixes)")
     fixes = [l for l in lines if l["type"] == "fix"]
     status = [l for l in lines if l["type"] == "status"]
     good = [f for f in fixes if f["valid"] and not f["stale"]]
@@ -102,7 +102,9 @@ def faults(dss):
     settings = [l for l in lines if l["type"] == "settings"]
     check(len(settings) >= 2, "settings read back before and after the corrupted command")
     check(settings[-1]["calibration"] == settings[0]["calibration"], "the corrupted command changed nothing")
-    crcs = {s["settings_crc"] for s in status[1:]}
+    # From the first read-back (the configuration is in) to the end, one settings CRC.
+    first_settings = next(i for i, l in enumerate(lines) if l["type"] == "settings")
+    crcs = {l["settings_crc"] for l in lines[first_settings:] if l["type"] == "status"}
     check(len(crcs) == 1, "settings CRC in STATUS unchanged through the run")
 
 
