@@ -15,7 +15,9 @@ target_link_libraries(dss_core PUBLIC Eigen3::Eigen dss_eigen_config PRIVATE dss
 # Host-only simulation helpers (random scenes for tests, demos and Monte Carlo).
 if(NOT DSS_TARGET_MCU)
   add_library(dss_sim STATIC
+    sim/inclinometer_inverse.cpp
     sim/montecarlo.cpp
+    sim/orientation_plan.cpp
     sim/performance_map.cpp
     sim/pinhole_camera.cpp
     sim/sky_source.cpp
@@ -25,6 +27,13 @@ if(NOT DSS_TARGET_MCU)
   target_link_libraries(dss_sim PUBLIC dss_core Threads::Threads PRIVATE dss_warnings)
 endif()
 add_subdirectory(catalog)
+
+# The star catalog as a Monte Carlo sky source (a target of its own, so that dss_sim does not
+# decide which catalog variant its users link).
+if(NOT DSS_TARGET_MCU)
+  add_library(dss_sim_catalog STATIC sim/catalog_sky.cpp)
+  target_link_libraries(dss_sim_catalog PUBLIC dss_sim dss_catalog_host PRIVATE dss_warnings)
+endif()
 
 # Astronomy (firmware path): time scales, Earth orientation (IAU 2006/2000B), a compact Earth
 # ephemeris, apparent places and refraction.
@@ -47,9 +56,8 @@ if(NOT DSS_TARGET_MCU)
   target_link_libraries(dss_astro_iau2000a PUBLIC dss_astro PRIVATE dss_warnings dss_firmware_codegen)
 endif()
 
-# The star catalog as a Monte Carlo sky source (a target of its own, so that dss_sim does not
-# decide which catalog variant its users link).
+# The sextant's forward model for simulated observation logs: catalog + astronomy + sensors.
 if(NOT DSS_TARGET_MCU)
-  add_library(dss_sim_catalog STATIC sim/catalog_sky.cpp)
-  target_link_libraries(dss_sim_catalog PUBLIC dss_sim dss_catalog_host PRIVATE dss_warnings)
+  add_library(dss_sim_scene STATIC sim/scene_simulator.cpp)
+  target_link_libraries(dss_sim_scene PUBLIC dss_sim_catalog dss_astro PRIVATE dss_warnings)
 endif()
