@@ -25,6 +25,8 @@ constexpr Subcommand kSubcommands[] = {
      dss::tools::run_probe},
     {"record-frame", "write one recorded frame of a simulated site for the firmware's replay build",
      dss::tools::run_record_frame},
+    {"hil", "firmware in the loop: the firmware (QEMU or --host) with emulated sensors, live fixes",
+     dss::tools::run_hil},
 };
 
 void usage(std::FILE* out) {

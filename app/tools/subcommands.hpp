@@ -9,5 +9,6 @@ int run_decode(int argc, char** argv);
 int run_solve(int argc, char** argv);
 int run_probe(int argc, char** argv);
 int run_record_frame(int argc, char** argv);
+int run_hil(int argc, char** argv);
 
 }  // namespace dss::tools

@@ -8,3 +8,15 @@ if(DSS_QEMU_SYSTEM_ARM AND EXISTS ${DSS_TEST_PYTHON})
   set_tests_properties(hil.power_cut_during_settings_write PROPERTIES TIMEOUT 120
     LABELS "firmware;hil" PASS_REGULAR_EXPRESSION "nothing lost")
 endif()
+
+# `dss hil` acceptance runs: the firmware in QEMU fed by the emulators over a simulated site.
+if(DSS_QEMU_SYSTEM_ARM AND EXISTS ${DSS_TEST_PYTHON} AND TARGET dss)
+  add_test(NAME hil.nominal_in_qemu
+    COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py $<TARGET_FILE:dss> nominal)
+  add_test(NAME hil.faults_in_qemu
+    COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py $<TARGET_FILE:dss> faults)
+  add_test(NAME hil.nominal_host_build
+    COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py $<TARGET_FILE:dss> nominal --host)
+  set_tests_properties(hil.nominal_in_qemu hil.faults_in_qemu hil.nominal_host_build PROPERTIES
+    TIMEOUT 300 LABELS "firmware;hil" PASS_REGULAR_EXPRESSION "hil [a-z]+: passed")
+endif()

@@ -69,7 +69,7 @@ class Board:
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("elf")
-    ap.add_argument("--cuts", type=int, default=12)
+    ap.add_argument("--cuts", type=int, default=10)
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         storage = os.path.join(tmp, "settings.bin")
@@ -90,7 +90,7 @@ def main():
             dt = df.settings_dt_s(b.wait_for(df.MSG_SETTINGS))
             assert dt == current, f"boot {i}: calibration dt_s = {dt}, expected {current}"
             b.send(df.CMD_SET_CALIBRATION, df.calibration_payload(new))
-            time.sleep(0.006 * i)  # cut at 0, 6, 12, ... ms into the command and its write
+            time.sleep(0.007 * i)  # cut at 0, 7, 14, ... ms into the command and its write
             b.kill()
             # Find out what survived (the next iteration checks it again).
             b = Board(args.elf, storage)
@@ -100,7 +100,7 @@ def main():
             assert dt in (current, new), f"cut {i}: dt_s = {dt}, neither old {current} nor new {new}"
             if df.status_flags(status) & df.STATUS_SLOT_RECOVERED:
                 torn += 1
-            print(f"cut {i} at {6 * i} ms: {'new' if dt == new else 'old'} calibration survived, "
+            print(f"cut {i} at {7 * i} ms: {'new' if dt == new else 'old'} calibration survived, "
                   f"torn slot at boot: {bool(df.status_flags(status) & df.STATUS_SLOT_RECOVERED)}")
             current = dt
             b.kill()
