@@ -1,6 +1,7 @@
 
 add_executable(dss
   dss_main.cpp
+  cmd_calibrate.cpp
   cmd_decode.cpp
   cmd_demo.cpp
   cmd_montecarlo.cpp
@@ -9,7 +10,7 @@ add_executable(dss
   cmd_solve.cpp
   port_spec.cpp)
 target_include_directories(dss PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(dss PRIVATE dss_host dss_astro_iau2000a dss_sim dss_sim_catalog dss_real_sky
+target_link_libraries(dss PRIVATE dss_host dss_calib dss_astro_iau2000a dss_sim dss_sim_catalog dss_real_sky
   dss_drivers dss_protocol dss_hal_posix dss_hal_libusb CLI11::CLI11 dss_warnings)
 # The tracker emulated by the host tools reports stars the firmware's catalog holds.
 target_compile_definitions(dss PRIVATE DSS_FIRMWARE_CATALOG_VMAX=${DSS_FIRMWARE_CATALOG_VMAX})

@@ -33,3 +33,9 @@ add_executable(dss_calib_table5 table5_experiment.cpp)
 target_link_libraries(dss_calib_table5 PRIVATE dss_calib_testing dss_warnings)
 add_test(NAME calib.table5_shape COMMAND dss_calib_table5 --trials 3 --frames 10 --check)
 set_tests_properties(calib.table5_shape PROPERTIES LABELS slow TIMEOUT 300)
+
+# dss calibrate end to end on synthetic observation logs (strapdown and articulate).
+add_test(NAME calib.cli_calibrate
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_calibrate_test.sh $<TARGET_FILE:dss>
+          $<TARGET_FILE:dss_calib_synth> ${PROJECT_SOURCE_DIR})
+set_tests_properties(calib.cli_calibrate PROPERTIES LABELS slow TIMEOUT 300)
