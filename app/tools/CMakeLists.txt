@@ -8,6 +8,7 @@ add_executable(dss
   cmd_probe.cpp
   cmd_record_frame.cpp
   cmd_solve.cpp
+  cmd_upload_calibration.cpp
   port_spec.cpp)
 target_include_directories(dss PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(dss PRIVATE dss_host dss_calib dss_astro_iau2000a dss_sim dss_sim_catalog dss_real_sky

@@ -23,6 +23,8 @@ constexpr Subcommand kSubcommands[] = {
      dss::tools::run_solve},
     {"calibrate", "fit the 14-parameter calibration at a known site (JSON out, report on stderr)",
      dss::tools::run_calibrate},
+    {"upload-calibration", "send a calibration to the running firmware and read it back",
+     dss::tools::run_upload_calibration},
     {"probe", "read a star tracker or inclinometer (tty, tcp: or usb:) and print JSON lines",
      dss::tools::run_probe},
     {"record-frame", "write one recorded frame of a simulated site for the firmware's replay build",

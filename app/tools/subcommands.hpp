@@ -8,6 +8,7 @@ int run_montecarlo(int argc, char** argv);
 int run_decode(int argc, char** argv);
 int run_solve(int argc, char** argv);
 int run_calibrate(int argc, char** argv);
+int run_upload_calibration(int argc, char** argv);
 int run_probe(int argc, char** argv);
 int run_record_frame(int argc, char** argv);
 

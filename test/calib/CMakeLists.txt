@@ -39,3 +39,11 @@ add_test(NAME calib.cli_calibrate
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_calibrate_test.sh $<TARGET_FILE:dss>
           $<TARGET_FILE:dss_calib_synth> ${PROJECT_SOURCE_DIR})
 set_tests_properties(calib.cli_calibrate PROPERTIES LABELS slow TIMEOUT 300)
+
+# dss upload-calibration against the firmware's host build over its TCP command link.
+if(TARGET dss-firmware-host)
+  add_test(NAME calib.cli_upload
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_upload_test.sh $<TARGET_FILE:dss>
+            $<TARGET_FILE:dss-firmware-host> $<TARGET_FILE:dss_calib_synth>)
+  set_tests_properties(calib.cli_upload PROPERTIES LABELS slow TIMEOUT 120)
+endif()

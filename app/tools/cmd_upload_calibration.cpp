@@ -1,0 +1,310 @@
+// `dss upload-calibration`: sends a calibration (the output of `dss calibrate`, a configuration,
+// or a bare DESIGN.md §4 calibration object) to the running firmware as SET_CALIBRATION over its
+// command link, waits for the ACK or NAK, and reads the settings back (GET_SETTINGS) to show
+// what the firmware now uses. The values are checked against the firmware's ranges before
+// sending (--no-local-check sends them anyway, so that the firmware's own refusal can be seen).
+// stdout: one JSON object; exit 0 only when the firmware acknowledged and reads back the values.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include "host/config.hpp"
+#include "protocol/commands.hpp"
+#include "protocol/frame.hpp"
+#include "protocol/messages.hpp"
+#include "protocol/settings.hpp"
+#include "tools/port_spec.hpp"
+#include "tools/subcommands.hpp"
+
+namespace dss::tools {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using nlohmann::ordered_json;
+
+protocol::CalibrationSettings settings_from(const host::Config& c) {
+  protocol::CalibrationSettings s;
+  for (int i = 0; i < 3; ++i) {
+    s.r_x_rad[i] = c.incl.r_x_rad(i);
+    s.r_y_rad[i] = c.incl.r_y_rad(i);
+  }
+  s.dt_s = c.dt_s;
+  s.dphi_rad = c.dphi_rad;
+  for (int i = 0; i < 2; ++i) {
+    s.scale[i] = c.incl.scale[i];
+    s.k_scale_per_c[i] = c.incl.k_scale_per_c[i];
+    s.k_zero_rad_per_c[i] = c.incl.k_zero_rad_per_c[i];
+  }
+  s.t_cal_c = c.incl.t_cal_c;
+  return s;
+}
+
+ordered_json to_json(const protocol::CalibrationSettings& s) {
+  ordered_json j;
+  j["r_x"] = {s.r_x_rad[0], s.r_x_rad[1], s.r_x_rad[2]};
+  j["r_y"] = {s.r_y_rad[0], s.r_y_rad[1], s.r_y_rad[2]};
+  j["dt_s"] = s.dt_s;
+  j["dphi_rad"] = s.dphi_rad;
+  j["S"] = {s.scale[0], s.scale[1]};
+  j["K_S"] = {s.k_scale_per_c[0], s.k_scale_per_c[1]};
+  j["K_Z"] = {s.k_zero_rad_per_c[0], s.k_zero_rad_per_c[1]};
+  j["T_cal_c"] = s.t_cal_c;
+  return j;
+}
+
+// Field names in the order of the SET_CALIBRATION payload (for messages).
+constexpr const char* kFieldNames[] = {"r_x[0]", "r_x[1]", "r_x[2]", "r_y[0]", "r_y[1]",
+                                       "r_y[2]", "dt_s",   "dphi_rad", "S[0]", "S[1]",
+                                       "K_S[0]", "K_S[1]", "K_Z[0]", "K_Z[1]", "T_cal_c"};
+const char* field_name(int i) { return i >= 0 && i < 15 ? kFieldNames[i] : "?"; }
+
+// The command link: frames out, checked frames in (FIX/STATUS and others skipped by callers).
+class Link {
+ public:
+  explicit Link(hal::ISerialPort& port) : port_(port) {}
+
+  bool send(std::uint8_t id, const std::uint8_t* payload, std::size_t n, std::uint16_t& seq) {
+    std::uint8_t wire[protocol::kMaxWireSize];
+    seq = seq_++;
+    const std::size_t k = protocol::encode_frame(id, seq, payload, n, wire, sizeof wire);
+    std::size_t off = 0;
+    const auto deadline = Clock::now() + std::chrono::seconds(2);
+    while (off < k) {
+      const hal::IoResult r = port_.write(std::span<const std::uint8_t>(wire + off, k - off));
+      if (r.ok()) off += r.count;
+      else if (r.status != hal::IoStatus::kWouldBlock && r.status != hal::IoStatus::kDisconnected) return false;
+      if (off < k) {
+        if (Clock::now() > deadline) return false;
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+    }
+    return true;
+  }
+
+  // Waits for the next checked frame until `deadline`; false on timeout.
+  bool next(protocol::Frame& out, Clock::time_point deadline) {
+    while (Clock::now() < deadline) {
+      while (pos_ < len_) {
+        if (rx_.push(buf_[pos_++]) == protocol::RxEvent::kFrame) {
+          // Copy: the receiver's payload is valid only until its next push.
+          const protocol::Frame& f = rx_.frame();
+          payload_.assign(f.payload, f.payload + f.payload_size);
+          out = f;
+          out.payload = payload_.data();
+          return true;
+        }
+      }
+      const hal::IoResult r = port_.read(std::span<std::uint8_t>(buf_, sizeof buf_));
+      if (r.ok() && r.count > 0) {
+        pos_ = 0;
+        len_ = r.count;
+      } else {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+    }
+    return false;
+  }
+
+ private:
+  hal::ISerialPort& port_;
+  std::uint16_t seq_ = 0x4000;
+  protocol::FrameReceiver rx_;
+  std::uint8_t buf_[512];
+  std::size_t pos_ = 0, len_ = 0;
+  std::vector<std::uint8_t> payload_;
+};
+
+struct Reply {
+  bool ack = false;
+  protocol::AckMessage ack_msg;
+  protocol::NakMessage nak_msg;
+};
+
+// Sends a command and waits for its ACK or NAK (matched by id and sequence), with retries.
+std::optional<Reply> command(Link& link, std::uint8_t id, const std::uint8_t* p, std::size_t n,
+                             double timeout_s, int attempts) {
+  for (int a = 0; a < attempts; ++a) {
+    std::uint16_t seq = 0;
+    if (!link.send(id, p, n, seq)) return std::nullopt;
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(timeout_s));
+    protocol::Frame f;
+    while (link.next(f, deadline)) {
+      Reply r;
+      if (f.message_id == protocol::kMsgAck && protocol::decode_ack(f.payload, f.payload_size, r.ack_msg) &&
+          r.ack_msg.command_id == id && r.ack_msg.command_sequence == seq) {
+        r.ack = true;
+        return r;
+      }
+      if (f.message_id == protocol::kMsgNak && protocol::decode_nak(f.payload, f.payload_size, r.nak_msg) &&
+          r.nak_msg.command_id == id && r.nak_msg.command_sequence == seq) {
+        return r;
+      }
+    }
+    std::fprintf(stderr, "dss upload-calibration: no reply to command 0x%02x (attempt %d of %d)\n",
+                 id, a + 1, attempts);
+  }
+  return std::nullopt;
+}
+
+// GET_SETTINGS and the SETTINGS reply.
+std::optional<protocol::Settings> read_back(Link& link, double timeout_s, int attempts) {
+  for (int a = 0; a < attempts; ++a) {
+    std::uint16_t seq = 0;
+    if (!link.send(protocol::kCmdGetSettings, nullptr, 0, seq)) return std::nullopt;
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(timeout_s));
+    protocol::Frame f;
+    while (link.next(f, deadline)) {
+      protocol::Settings s;
+      if (f.message_id == protocol::kMsgSettings && protocol::read_settings(f.payload, f.payload_size, s)) {
+        return s;
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+// The next STATUS message (the firmware sends one a second), for its calibration flag.
+std::optional<protocol::StatusMessage> next_status(Link& link, double timeout_s) {
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                           std::chrono::duration<double>(timeout_s));
+  protocol::Frame f;
+  while (link.next(f, deadline)) {
+    protocol::StatusMessage m;
+    if (f.message_id == protocol::kMsgStatus && protocol::decode_status(f.payload, f.payload_size, m)) {
+      return m;
+    }
+  }
+  return std::nullopt;
+}
+
+bool same(const protocol::CalibrationSettings& a, const protocol::CalibrationSettings& b) {
+  std::uint8_t x[256], y[256];
+  const std::size_t nx = protocol::encode_group(a, x, sizeof x);
+  const std::size_t ny = protocol::encode_group(b, y, sizeof y);
+  return nx == ny && nx > 0 && std::memcmp(x, y, nx) == 0;
+}
+
+}  // namespace
+
+int run_upload_calibration(int argc, char** argv) {
+  CLI::App app{"Upload a calibration to the running firmware (SET_CALIBRATION), wait for its "
+               "ACK or NAK and read the settings back. FILE: the JSON of dss calibrate, a "
+               "configuration, or a bare calibration object."};
+  app.name("dss upload-calibration");
+  std::string port_spec, file;
+  std::uint32_t baud = 115200;
+  double timeout_s = 2.0;
+  int attempts = 3;
+  bool no_local_check = false;
+  app.add_option("--port", port_spec, "command link: tty path, tcp:HOST:PORT or usb:VID:PID")->required();
+  app.add_option("--baud", baud, "baud rate of a tty link")->check(CLI::Range(1200, 4000000));
+  app.add_option("--timeout-s", timeout_s, "wait this long for each reply")->check(CLI::Range(0.05, 60.0));
+  app.add_option("--attempts", attempts, "send a command this many times without a reply")->check(CLI::Range(1, 20));
+  app.add_flag("--no-local-check", no_local_check,
+               "send even values outside the firmware's ranges (to see its NAK)");
+  app.add_option("FILE", file, "calibration JSON")->required();
+  app.get_formatter()->column_width(30);
+  CLI11_PARSE(app, argc, argv);
+
+  std::ifstream in(file);
+  if (!in) {
+    std::fprintf(stderr, "dss upload-calibration: cannot open '%s'\n", file.c_str());
+    return 1;
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  // A bare calibration object is wrapped; a configuration or dss calibrate's output is used as
+  // it stands (the configuration parser ignores their other fields).
+  std::string body = text.str();
+  try {
+    const nlohmann::json j = nlohmann::json::parse(body);
+    if (!j.is_object()) throw std::runtime_error("not a JSON object");
+    if (!j.contains("calibration")) body = nlohmann::json{{"calibration", j}}.dump();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dss upload-calibration: %s: %s\n", file.c_str(), e.what());
+    return 1;
+  }
+  host::Config config;
+  const host::ConfigParseResult pr = host::parse_config(body, config);
+  if (!pr.ok) {
+    std::fprintf(stderr, "dss upload-calibration: %s: %s\n", file.c_str(), pr.error.c_str());
+    return 1;
+  }
+  protocol::CalibrationSettings cal = settings_from(config);
+  std::uint8_t payload[256];
+  const std::size_t n = protocol::encode_group(cal, payload, sizeof payload);
+  if (!no_local_check) {
+    protocol::CalibrationSettings probe;
+    protocol::ByteReader br(payload, n);
+    protocol::FieldReader fr(br);
+    protocol::visit_fields(probe, fr);
+    if (fr.problem() != protocol::FieldReader::kFine) {
+      std::fprintf(stderr, "dss upload-calibration: %s: %s is %s for the firmware; nothing sent\n",
+                   file.c_str(), field_name(fr.bad_field()),
+                   fr.problem() == protocol::FieldReader::kNotFinite ? "not finite" : "out of range");
+      return 1;
+    }
+  }
+
+  std::string error;
+  auto opened = open_port(port_spec, hal::line_8n1(baud), error);
+  if (!opened) {
+    std::fprintf(stderr, "dss upload-calibration: %s\n", error.c_str());
+    return 1;
+  }
+  Link link(opened->port());
+  std::fprintf(stderr, "dss upload-calibration: sending SET_CALIBRATION to %s\n", port_spec.c_str());
+  const std::optional<Reply> reply =
+      command(link, protocol::kCmdSetCalibration, payload, n, timeout_s, attempts);
+  if (!reply) {
+    std::fprintf(stderr, "dss upload-calibration: the firmware did not answer\n");
+    return 1;
+  }
+  const std::optional<protocol::Settings> now = read_back(link, timeout_s, attempts);
+  ordered_json out;
+  out["ack"] = reply->ack;
+  if (reply->ack) {
+    out["settings_crc"] = reply->ack_msg.settings_crc;
+  } else {
+    out["nak"] = protocol::to_string(static_cast<protocol::NakReason>(reply->nak_msg.reason));
+    if (reply->nak_msg.field != 0xFF) out["field"] = field_name(reply->nak_msg.field);
+  }
+  out["sent"] = to_json(cal);
+  bool verified = false;
+  if (now) {
+    out["in_use"] = to_json(now->calibration);
+    out["calibration_set"] = now->calibration_set != 0;
+    verified = reply->ack && same(now->calibration, cal) && now->calibration_set != 0;
+  }
+  out["verified"] = verified;
+  // The firmware's own word on whether it now fixes with a calibration (STATUS flag bit 1).
+  if (const auto st = next_status(link, 2.5)) {
+    out["default_calibration_in_use"] = (st->flags & protocol::kStatusDefaultCalibration) != 0;
+  }
+  std::printf("%s\n", out.dump().c_str());
+  if (!reply->ack) {
+    std::fprintf(stderr, "dss upload-calibration: refused by the firmware: %s%s%s\n",
+                 out["nak"].get<std::string>().c_str(), reply->nak_msg.field != 0xFF ? " at " : "",
+                 reply->nak_msg.field != 0xFF ? field_name(reply->nak_msg.field) : "");
+    return 1;
+  }
+  if (!verified) {
+    std::fprintf(stderr, "dss upload-calibration: acknowledged, but the settings read back %s\n",
+                 now ? "differ from what was sent" : "could not be read");
+    return 1;
+  }
+  std::fprintf(stderr, "dss upload-calibration: acknowledged and read back (settings CRC 0x%08x)\n",
+               reply->ack_msg.settings_crc);
+  return 0;
+}
+
+}  // namespace dss::tools
