@@ -3,7 +3,7 @@
 # (dss_calib_synth --log, injected errors synth::typical_errors(), 7.2"/3.6" noise, temperature
 # drift, outlier stars), fitted by `dss calibrate`; checks every parameter within 3 sigma of the
 # injection, sigma_T within 25 % of the noise-alone prediction, the articulate flags, --omit,
-# the report file, the plot, and refused arguments.
+# the report file, the plot, the scipy peer on the dumped campaign, and refused arguments.
 # usage: cli_calibrate_test.sh DSS DSS_CALIB_SYNTH SOURCE_DIR
 set -euo pipefail
 dss=$1 synth=$2 src=$3
@@ -16,6 +16,10 @@ py=/usr/bin/python3
 "$dss" calibrate --config "$work/cfg.json" --log "$work/strap.jsonl" --site "$site" \
   --report "$work/strap.txt" > "$work/strap.json" 2> "$work/strap.err"
 grep -q "outlier stars gated" "$work/strap.err"
+# The same problem fitted by scipy from the dumped campaign reaches the same optimum.
+"$dss" calibrate --config "$work/cfg.json" --log "$work/strap.jsonl" --site "$site" \
+  --dump-campaign "$work/strap_campaign.json" > "$work/strap2.json" 2> /dev/null
+"$py" "$src/scripts/peer-calibrate-scipy" "$work/strap_campaign.json" --result "$work/strap2.json" | head -3
 grep -q "correlation of the fitted parameters" "$work/strap.txt"
 "$py" - "$work/strap.json" <<'PY'
 import json, math, sys
