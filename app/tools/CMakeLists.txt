@@ -1,6 +1,7 @@
 
 add_executable(dss
   dss_main.cpp
+  cmd_calibrate.cpp
   cmd_decode.cpp
   cmd_demo.cpp
   cmd_hil.cpp
@@ -9,9 +10,10 @@ add_executable(dss
   cmd_record_frame.cpp
   cmd_simulate.cpp
   cmd_solve.cpp
+  cmd_upload_calibration.cpp
   port_spec.cpp)
 target_include_directories(dss PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(dss PRIVATE dss_host dss_host_catalog dss_host_sim dss_astro_iau2000a dss_sim
+target_link_libraries(dss PRIVATE dss_host dss_calib dss_host_catalog dss_host_sim dss_astro_iau2000a dss_sim
   dss_sim_catalog dss_real_sky
   dss_drivers dss_protocol dss_hal_posix dss_hal_libusb dss_emulators CLI11::CLI11 dss_warnings)
 # The tracker emulated by the host tools reports stars the firmware's catalog holds.
