@@ -9,18 +9,15 @@ include(GoogleTest)
 
 # Each area adds its own test executable(s) in its folder.
 add_subdirectory(core)
-# Host-only areas (they need host libraries such as ERFA or generate data at build time).
-if(NOT CMAKE_CROSSCOMPILING)
+# Host-only areas: they need host libraries (ERFA, Ceres, libusb), the host tools of this build,
+# or data generated at build time.
+if(NOT CMAKE_CROSSCOMPILING AND DSS_HOST_TOOLS)
   add_subdirectory(catalog)
   add_subdirectory(astro)
   add_subdirectory(sim)
   add_subdirectory(calib)
   add_subdirectory(solve)
   add_subdirectory(drivers)
-endif()
-# dss solve end to end: needs ERFA and the dss tool of this build.
-if(NOT CMAKE_CROSSCOMPILING AND DSS_HOST_TOOLS)
-  add_subdirectory(solve)
 endif()
 add_subdirectory(protocol)
 add_subdirectory(host)
