@@ -15,7 +15,6 @@ if(NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(astro)
   add_subdirectory(sim)
   add_subdirectory(calib)
-  add_subdirectory(solve)
   add_subdirectory(drivers)
 endif()
 # dss solve end to end: needs ERFA and the dss tool of this build.

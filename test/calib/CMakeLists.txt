@@ -47,3 +47,8 @@ if(TARGET dss-firmware-host)
             $<TARGET_FILE:dss-firmware-host> $<TARGET_FILE:dss_calib_synth>)
   set_tests_properties(calib.cli_upload PROPERTIES LABELS slow TIMEOUT 120)
 endif()
+
+# Campaign checks on dss simulate logs (strapdown and articulate, quick sizes).
+add_test(NAME calib.simulate_campaigns
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_simulate_campaign_test.sh $<TARGET_FILE:dss>)
+set_tests_properties(calib.simulate_campaigns PROPERTIES LABELS slow TIMEOUT 300)

@@ -17,7 +17,7 @@ run() {  # plan seed duration_s
   "$dss" simulate --plan "$1" --random-calibration --seed "$2" --duration-s "$3" --rate-hz 1 \
     --temp-drift-c-per-h 2 --log "$work/$1.jsonl" --truth "$work/$1_truth.json" 2> "$work/$1_sim.err"
   local site
-  site=$("$py" -c 'import json,sys; t=json.load(open(sys.argv[1])); print(f"{t[\"lat_deg\"]},{t[\"lon_deg\"]},{t[\"h_m\"]}")' "$work/$1_truth.json")
+  site=$("$py" -c 'import json,sys; t=json.load(open(sys.argv[1])); print("%r,%r,%r" % (t["lat_deg"], t["lon_deg"], t["h_m"]))' "$work/$1_truth.json")
   "$dss" calibrate --config "$work/nominal.json" --log "$work/$1.jsonl" --site "$site" \
     --report "$work/$1_report.txt" > "$work/$1.json" 2> "$work/$1_cal.err"
 }
