@@ -65,7 +65,8 @@ TEST(MotionDetector, TrackerAttitudeRate) {
 TEST(InclinometerHistory, NearestSampleAndGap) {
   InclinometerHistory h;
   InclinometerSample s;
-  EXPECT_FALSE(h.nearest(1000, s, *new std::uint64_t));
+  std::uint64_t none = 0;
+  EXPECT_FALSE(h.nearest(1000, s, none));
   for (int k = 0; k < 40; ++k) {  // more than the capacity: the oldest go
     InclinometerSample x;
     x.t_mono_us = 200000ull * static_cast<std::uint64_t>(k);

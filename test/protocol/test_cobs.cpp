@@ -112,9 +112,9 @@ TEST(Cobs, RandomRoundTripsIncludingLongRunsAndZeros) {
 
 TEST(Cobs, EncoderRefusesASmallBuffer) {
   const Bytes in = iota(1, 100);
-  Bytes out(100);
-  EXPECT_EQ(cobs_encode(in.data(), in.size(), out.data(), out.size()), 0u);
-  EXPECT_EQ(cobs_encode(in.data(), in.size(), out.data(), 101), 101u);
+  Bytes out(101);
+  EXPECT_EQ(cobs_encode(in.data(), in.size(), out.data(), 100), 0u);
+  EXPECT_EQ(cobs_encode(in.data(), in.size(), out.data(), out.size()), 101u);
 }
 
 TEST(Cobs, DelimiterInsideABlockIsCountedAndTheNextFrameSurvives) {
