@@ -12,6 +12,7 @@
 #include "firmware/recorded_frame.hpp"
 #include "mcu/cmsdk_timer_clock.hpp"
 #include "mcu/cmsdk_uart.hpp"
+#include "mcu/uart_text.hpp"
 #include "mcu/semihosting.hpp"
 
 extern "C" std::uint32_t dss_stack_unused_bytes(void);
@@ -28,27 +29,9 @@ firmware::RecordedFrame g_frame;
 std::uint8_t g_file[firmware::kMaxRecordedFrame];
 char g_cmdline[256];
 
-void put(const char* s) {
-  while (*s) {
-    if (g_uart0.try_write(static_cast<std::uint8_t>(*s))) ++s;
-  }
-}
+void put(const char* s) { mcu::uart_write_text(g_uart0, s); }
 
-void put_int(std::int64_t v) {
-  char buf[24];
-  int n = 0;
-  const bool neg = v < 0;
-  std::uint64_t u = neg ? 0u - static_cast<std::uint64_t>(v) : static_cast<std::uint64_t>(v);
-  do {
-    buf[n++] = static_cast<char>('0' + u % 10u);
-    u /= 10u;
-  } while (u != 0u);
-  if (neg) buf[n++] = '-';
-  char out[24];
-  for (int i = 0; i < n; ++i) out[i] = buf[n - 1 - i];
-  out[n] = '\0';
-  put(out);
-}
+void put_int(std::int64_t v) { mcu::uart_write_int(g_uart0, v); }
 
 bool load_frame(const char* path) {
   constexpr std::int32_t kSysOpen = 0x01, kSysRead = 0x06, kSysFlen = 0x0C, kSysClose = 0x02;

@@ -11,6 +11,7 @@
 #include "core/inclinometer_model.hpp"
 #include "core/rotations.hpp"
 #include "mcu/cmsdk_uart.hpp"
+#include "mcu/uart_text.hpp"
 
 extern "C" std::uint32_t dss_stack_unused_bytes(void);
 extern "C" std::uint32_t dss_stack_size_bytes(void);
@@ -20,27 +21,9 @@ namespace {
 dss::mcu::CmsdkUart g_uart0(dss::mcu::kUart0Base);
 dss::StarBatch g_batch;  // 3 KiB: static, not on the stack
 
-void put(const char* s) {
-  while (*s) {
-    if (g_uart0.try_write(static_cast<std::uint8_t>(*s))) ++s;
-  }
-}
+void put(const char* s) { dss::mcu::uart_write_text(g_uart0, s); }
 
-void put_int(std::int64_t v) {
-  char buf[24];
-  int n = 0;
-  const bool neg = v < 0;
-  std::uint64_t u = neg ? static_cast<std::uint64_t>(-v) : static_cast<std::uint64_t>(v);
-  do {
-    buf[n++] = static_cast<char>('0' + u % 10u);
-    u /= 10u;
-  } while (u != 0u);
-  if (neg) buf[n++] = '-';
-  char out[24];
-  for (int i = 0; i < n; ++i) out[i] = buf[n - 1 - i];
-  out[n] = '\0';
-  put(out);
-}
+void put_int(std::int64_t v) { dss::mcu::uart_write_int(g_uart0, v); }
 
 }  // namespace
 
