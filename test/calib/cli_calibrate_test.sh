@@ -19,7 +19,10 @@ grep -q "outlier stars gated" "$work/strap.err"
 # The same problem fitted by scipy from the dumped campaign reaches the same optimum.
 "$dss" calibrate --config "$work/cfg.json" --log "$work/strap.jsonl" --site "$site" \
   --dump-campaign "$work/strap_campaign.json" > "$work/strap2.json" 2> /dev/null
-"$py" "$src/scripts/peer-calibrate-scipy" "$work/strap_campaign.json" --result "$work/strap2.json" | head -3
+# Its output goes to a file first: a reader that stops early (head) would break its pipe and fail it.
+"$py" "$src/scripts/peer-calibrate-scipy" "$work/strap_campaign.json" --result "$work/strap2.json" \
+  > "$work/peer.txt"
+sed -n 1,3p "$work/peer.txt"
 grep -q "correlation of the fitted parameters" "$work/strap.txt"
 "$py" - "$work/strap.json" <<'PY'
 import json, math, sys
