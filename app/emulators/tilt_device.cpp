@@ -1,7 +1,7 @@
 #include "emulators/tilt_device.hpp"
 
-#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 namespace dss::emu {
 
@@ -30,8 +30,14 @@ void TiltDevice::send_line(const std::string& s, std::uint64_t due_us, bool read
 
 void TiltDevice::send_reading(std::uint64_t now_us, std::uint64_t due_us) {
   const TiltObservation o = scene_.tilt_reading(utc_us(now_us, scene_.config().t0_utc_us));
-  const auto r3 = [](double v) { return std::round(v * 1000.0) / 1000.0; };
-  sent_log.push_back({r3(o.x_deg), r3(o.y_deg), r3(o.temp_c)});
+  // Logged as printed: printf rounds the binary value, so round(v * 1000) / 1000 differs from the
+  // wire text at near-ties (a drifting temperature hits them about once in 4000 readings).
+  const auto as_printed = [](double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%07.3f", v);
+    return std::strtod(text, nullptr);
+  };
+  sent_log.push_back({as_printed(o.x_deg), as_printed(o.y_deg), as_printed(o.temp_c)});
   send_line(format_reading(format, o.x_deg, o.y_deg, o.temp_c, serial_), due_us, true);
 }
 

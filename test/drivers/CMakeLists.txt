@@ -17,15 +17,11 @@ gtest_discover_tests(dss_driver_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS uni
 add_executable(dss_driver_pty_tests test_drivers_pty.cpp)
 target_link_libraries(dss_driver_pty_tests PRIVATE dss_drivers dss_emulators dss_hal_posix
   GTest::gtest_main dss_warnings)
-# Real ptys with real-time timeouts: they run alone (RUN_SERIAL, so a parallel test cannot starve
-# them) and in the Release pass of scripts/test only (label `slow`), not under the sanitizers,
-# whose slowdown turns timeouts into losses.
-gtest_discover_tests(dss_driver_pty_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Faulty*"
+# Real ptys with real-time timeouts, with and without injected wire faults: they run alone
+# (RUN_SERIAL, so a parallel test cannot starve them) and in the Release pass of scripts/test only
+# (label `slow`), not under the sanitizers, whose slowdown turns timeouts into losses.
+gtest_discover_tests(dss_driver_pty_tests DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS slow TIMEOUT 120 RUN_SERIAL TRUE)
-# The fault-injection runs are load sensitive (under heavy CPU load a late tilt reply was once
-# paired with its retry): label `stress`, run on demand with `ctest --test-dir build/host -L stress`.
-gtest_discover_tests(dss_driver_pty_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "*Faulty*"
-  PROPERTIES LABELS stress TIMEOUT 120 RUN_SERIAL TRUE)
 # The MCU UART backend's logic, compiled for the host against a register block in RAM.
 target_sources(dss_driver_tests PRIVATE ${PROJECT_SOURCE_DIR}/hal/mcu/cmsdk_uart.cpp)
 target_include_directories(dss_driver_tests PRIVATE ${PROJECT_SOURCE_DIR}/hal)

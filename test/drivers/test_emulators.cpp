@@ -78,5 +78,34 @@ TEST(TiltEmulator, FormatsMatchThePublishedExamples) {
             "$-00.920,-00.210,030.045,N1212\r\n");
 }
 
+TEST(TiltEmulator, ItsLogHoldsExactlyTheValuesOnTheWire) {
+  // A drifting temperature passes near-ties of the third decimal (x.xxx5): the log, the oracle of
+  // the link tests, must hold what printf put on the wire, not a re-rounding of the scene value.
+  SceneConfig sc;
+  sc.temp_c = 20.0;
+  sc.temp_drift_c_per_s = 0.5;
+  SceneModel scene(sc);
+  TiltDevice dev(scene);
+  dev.echo = false;
+  dev.format = tufftilt::D801Format::kXdr;
+  tufftilt::D801Parser parser;
+  std::size_t readings = 0, mismatched = 0;
+  const std::string request = "*9900XY\r\n";
+  for (std::uint64_t now_us = 0; now_us < 4'000'000; now_us += 137) {
+    for (const char c : request) dev.on_byte(static_cast<std::uint8_t>(c), now_us);
+    ASSERT_EQ(dev.outbox.size(), 1u);
+    for (const std::uint8_t b : dev.outbox.front().bytes) {
+      if (parser.push(b) != tufftilt::D801Event::kReading) continue;
+      const SentTilt& logged = dev.sent_log.at(readings++);
+      mismatched += !(parser.reading().x_deg == logged.x_deg && parser.reading().y_deg == logged.y_deg &&
+                      parser.reading().temp_c == logged.temp_c);
+    }
+    dev.outbox.clear();
+  }
+  EXPECT_EQ(readings, dev.sent_log.size());
+  EXPECT_EQ(readings, 29'198u);
+  EXPECT_EQ(mismatched, 0u);
+}
+
 }  // namespace
 }  // namespace dss::emu
