@@ -7,6 +7,7 @@ else()
 endif()
 include(GoogleTest)
 
+add_subdirectory(support)
 # Each area adds its own test executable(s) in its folder.
 add_subdirectory(core)
 # Host-only areas: they need host libraries (ERFA, Ceres, libusb), the host tools of this build,

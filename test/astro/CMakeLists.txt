@@ -9,5 +9,5 @@ add_executable(dss_astro_tests
   test_refraction.cpp
   test_no_heap.cpp)
 target_link_libraries(dss_astro_tests PRIVATE dss_astro dss_astro_iau2000a PkgConfig::ERFA
-  GTest::gtest_main dss_warnings)
+  dss_test_counting_new GTest::gtest_main dss_warnings)
 gtest_discover_tests(dss_astro_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

@@ -2,31 +2,17 @@
 // refraction run with Eigen's allocation forbidden and a counting operator new.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 
 #include "astro/apparent_place.hpp"
 #include "astro/leap_seconds_list.hpp"
 #include "astro/refraction.hpp"
-
-namespace {
-std::atomic<long> g_news{0};
-}
-
-void* operator new(std::size_t n) {
-  g_news.fetch_add(1);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "counting_new.hpp"
 
 using namespace dss;
 using namespace dss::astro;
 
 TEST(AstroNoHeap, ReductionApparentPlaceAndRefractionAllocateNothing) {
-  const long before = g_news.load();
+  const long before = dss::test::operator_new_calls();
   Eigen::internal::set_is_malloc_allowed(false);
   ApparentPlace ap;
   const Status a = ap.prepare(1622520720250000LL, EarthOrientationParams{0.1, 1e-6, 2e-6, 0, 0},
@@ -40,7 +26,7 @@ TEST(AstroNoHeap, ReductionApparentPlaceAndRefractionAllocateNothing) {
   UtcTime later;
   const Status b = utc_plus_seconds(UtcTime{1622520720250000LL, false}, 12.5, later);
   Eigen::internal::set_is_malloc_allowed(true);
-  EXPECT_EQ(g_news.load(), before);
+  EXPECT_EQ(dss::test::operator_new_calls(), before);
   EXPECT_EQ(a, Status::kOk);
   EXPECT_EQ(b, Status::kOk);
   EXPECT_EQ(p.status, Status::kOk);

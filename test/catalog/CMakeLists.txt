@@ -3,7 +3,8 @@
 set(DSS_FIRMWARE_CATALOG_BUDGET_BYTES "163840" CACHE STRING "Flash budget of the firmware star catalog (bytes)")
 
 add_executable(dss_catalog_tests test_catalog_host.cpp test_identify.cpp)
-target_link_libraries(dss_catalog_tests PRIVATE dss_catalog_host GTest::gtest_main dss_warnings)
+target_link_libraries(dss_catalog_tests PRIVATE dss_catalog_host dss_test_counting_new GTest::gtest_main
+  dss_warnings)
 gtest_discover_tests(dss_catalog_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 add_executable(dss_catalog_firmware_tests test_catalog_firmware.cpp)

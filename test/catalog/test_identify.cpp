@@ -3,26 +3,12 @@
 // off the catalog, and allocates nothing.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
 #include <limits>
-#include <new>
 #include <random>
 
 #include "catalog/catalog.hpp"
 #include "catalog_test_util.hpp"
-
-namespace {
-std::atomic<long> g_news{0};
-}
-
-void* operator new(std::size_t n) {
-  g_news.fetch_add(1);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "counting_new.hpp"
 
 using namespace dss;
 using namespace dss::catalog;
@@ -260,13 +246,13 @@ TEST(Identify, LookupAndIdentificationAllocateNothing) {
   (void)reference();
   std::mt19937_64 rng(15);
   std::normal_distribution<double> n(0.0, 1.0);
-  const long before = g_news.load();
+  const long before = dss::test::operator_new_calls();
   int found = 0;
   for (int t = 0; t < 200; ++t) {
     const IdentifyResult r = identify_by_attitude(Vec3(n(rng), n(rng), n(rng)), kNoMag, 0.3 * kRadPerDeg);
     CatalogEntry e{};
     found += find_by_id(r.entry.id, e) ? 1 : 0;
   }
-  EXPECT_EQ(g_news.load(), before);
+  EXPECT_EQ(dss::test::operator_new_calls(), before);
   EXPECT_GT(found, 0);
 }

@@ -3,27 +3,13 @@
 // a counting global operator new that must not move.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <random>
 
 #include "core/covariance.hpp"
 #include "core/elevation_solver.hpp"
 #include "core/metrics.hpp"
 #include "sim/synthetic_frame.hpp"
-
-namespace {
-std::atomic<long> g_news{0};
-}
-
-void* operator new(std::size_t n) {
-  g_news.fetch_add(1);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "counting_new.hpp"
 
 using namespace dss;
 
@@ -36,7 +22,7 @@ TEST(NoHeap, SolveAndCovarianceAllocateNothing) {
   StarBatch batch;
   sim::make_synthetic_batch(scene, kMaxStars, rng, batch);
 
-  const long before = g_news.load();
+  const long before = dss::test::operator_new_calls();
   Eigen::internal::set_is_malloc_allowed(false);
   GravitySolution sol, unit;
   FixCovariance cov;
@@ -51,7 +37,7 @@ TEST(NoHeap, SolveAndCovarianceAllocateNothing) {
   CalibrationMetrics m;
   const Status e = compute_metrics(fixes, 0.5, 0.1, kWgs84, scratch, m);
   Eigen::internal::set_is_malloc_allowed(true);
-  const long after = g_news.load();
+  const long after = dss::test::operator_new_calls();
 
   EXPECT_EQ(a, Status::kOk);
   EXPECT_EQ(b, Status::kOk);
@@ -64,9 +50,9 @@ TEST(NoHeap, SolveAndCovarianceAllocateNothing) {
 
 TEST(NoHeap, TheGuardIsLive) {
   // Proves the test above can fail: a dynamic Eigen matrix does allocate, and is counted.
-  const long before = g_news.load();
+  const long before = dss::test::operator_new_calls();
   void* p = ::operator new(16);
   ::operator delete(p);
-  EXPECT_EQ(g_news.load(), before + 1);
+  EXPECT_EQ(dss::test::operator_new_calls(), before + 1);
   EXPECT_TRUE(Eigen::internal::is_malloc_allowed());
 }
