@@ -20,6 +20,14 @@ class ByteWriter {
   void i64(std::int64_t v) { put(static_cast<std::uint64_t>(v), 8); }
   void f32(float v) { put(std::bit_cast<std::uint32_t>(v), 4); }
   void f64(double v) { put(std::bit_cast<std::uint64_t>(v), 8); }
+  // The same by type, so one field list can drive both a writer and a reader (see messages.cpp).
+  void field(std::uint8_t v) { u8(v); }
+  void field(std::uint16_t v) { u16(v); }
+  void field(std::uint32_t v) { u32(v); }
+  void field(std::uint64_t v) { u64(v); }
+  void field(std::int64_t v) { i64(v); }
+  void field(float v) { f32(v); }
+  void field(double v) { f64(v); }
 
   std::size_t size() const { return size_; }
   bool ok() const { return ok_; }
@@ -50,6 +58,13 @@ class ByteReader {
   std::int64_t i64() { return static_cast<std::int64_t>(get(8)); }
   float f32() { return std::bit_cast<float>(static_cast<std::uint32_t>(get(4))); }
   double f64() { return std::bit_cast<double>(get(8)); }
+  void field(std::uint8_t& v) { v = u8(); }
+  void field(std::uint16_t& v) { v = u16(); }
+  void field(std::uint32_t& v) { v = u32(); }
+  void field(std::uint64_t& v) { v = u64(); }
+  void field(std::int64_t& v) { v = i64(); }
+  void field(float& v) { v = f32(); }
+  void field(double& v) { v = f64(); }
 
   bool ok() const { return ok_; }
   std::size_t remaining() const { return size_ - pos_; }

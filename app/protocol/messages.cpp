@@ -4,39 +4,90 @@
 
 namespace dss::protocol {
 
-std::size_t encode_fix(const FixMessage& m, std::uint8_t* out, std::size_t capacity) {
+namespace {
+
+// Each message's fields in wire order, once: the encoder walks them with a ByteWriter (Msg is
+// const) and the decoder with a ByteReader, so the two cannot drift apart.
+template <class Msg, class Io>
+void fix_fields(Msg& m, Io& io) {
+  io.field(m.t_utc_us);
+  io.field(m.lat_rad);
+  io.field(m.lon_rad);
+  io.field(m.cov_nn_m2);
+  io.field(m.cov_ne_m2);
+  io.field(m.cov_ee_m2);
+  io.field(m.sigma_geo_m);
+  io.field(m.rms_residual_arcsec);
+  io.field(m.n_stars);
+  io.field(m.n_frames);
+  io.field(m.flags);
+}
+
+template <class Msg, class Io>
+void status_fields(Msg& m, Io& io) {  // the two health blocks follow (write_health / read_health)
+  io.field(m.uptime_us);
+  io.field(m.t_utc_us);
+  io.field(m.settings_sequence);
+  io.field(m.settings_crc);
+  io.field(m.flags);
+  io.field(m.last_error_source);
+  io.field(m.last_error_code);
+  io.field(m.last_error_uptime_ms);
+  io.field(m.loop_count);
+  io.field(m.loop_max_us);
+  io.field(m.fixes_sent);
+  io.field(m.fixes_invalid);
+  io.field(m.fixes_held);
+  io.field(m.fixes_stale);
+  io.field(m.outliers_rejected);
+  io.field(m.commands_ok);
+  io.field(m.commands_nak);
+  io.field(m.link_bad_frames);
+  io.field(m.link_tx_dropped);
+  io.field(m.stack_free_bytes);
+}
+
+template <class Msg, class Io>
+void ack_fields(Msg& m, Io& io) {
+  io.field(m.command_id);
+  io.field(m.command_sequence);
+  io.field(m.settings_crc);
+}
+
+template <class Msg, class Io>
+void nak_fields(Msg& m, Io& io) {
+  io.field(m.command_id);
+  io.field(m.command_sequence);
+  io.field(m.reason);
+  io.field(m.field);
+}
+
+// A message without trailing blocks: every field, then the exact-length check.
+template <class Msg, void (*Fields)(const Msg&, ByteWriter&)>
+std::size_t encode_plain(const Msg& m, std::uint8_t* out, std::size_t capacity) {
   ByteWriter w(out, capacity);
-  w.i64(m.t_utc_us);
-  w.f64(m.lat_rad);
-  w.f64(m.lon_rad);
-  w.f32(m.cov_nn_m2);
-  w.f32(m.cov_ne_m2);
-  w.f32(m.cov_ee_m2);
-  w.f32(m.sigma_geo_m);
-  w.f32(m.rms_residual_arcsec);
-  w.u8(m.n_stars);
-  w.u8(m.n_frames);
-  w.u16(m.flags);
+  Fields(m, w);
   return w.ok() ? w.size() : 0;
 }
 
-bool decode_fix(const std::uint8_t* payload, std::size_t n, FixMessage& out) {
+template <class Msg, void (*Fields)(Msg&, ByteReader&)>
+bool decode_plain(const std::uint8_t* payload, std::size_t n, Msg& out) {
   ByteReader r(payload, n);
-  FixMessage m;
-  m.t_utc_us = r.i64();
-  m.lat_rad = r.f64();
-  m.lon_rad = r.f64();
-  m.cov_nn_m2 = r.f32();
-  m.cov_ne_m2 = r.f32();
-  m.cov_ee_m2 = r.f32();
-  m.sigma_geo_m = r.f32();
-  m.rms_residual_arcsec = r.f32();
-  m.n_stars = r.u8();
-  m.n_frames = r.u8();
-  m.flags = r.u16();
+  Msg m;
+  Fields(m, r);
   if (!r.done()) return false;
   out = m;
   return true;
+}
+
+}  // namespace
+
+std::size_t encode_fix(const FixMessage& m, std::uint8_t* out, std::size_t capacity) {
+  return encode_plain<FixMessage, fix_fields<const FixMessage, ByteWriter>>(m, out, capacity);
+}
+
+bool decode_fix(const std::uint8_t* payload, std::size_t n, FixMessage& out) {
+  return decode_plain<FixMessage, fix_fields<FixMessage, ByteReader>>(payload, n, out);
 }
 
 const char* to_string(SensorState s) {
@@ -103,26 +154,7 @@ bool read_health(ByteReader& r, SensorHealth& h) {
 
 std::size_t encode_status(const StatusMessage& m, std::uint8_t* out, std::size_t capacity) {
   ByteWriter w(out, capacity);
-  w.u64(m.uptime_us);
-  w.i64(m.t_utc_us);
-  w.u32(m.settings_sequence);
-  w.u32(m.settings_crc);
-  w.u16(m.flags);
-  w.u8(m.last_error_source);
-  w.u8(m.last_error_code);
-  w.u32(m.last_error_uptime_ms);
-  w.u32(m.loop_count);
-  w.u32(m.loop_max_us);
-  w.u32(m.fixes_sent);
-  w.u32(m.fixes_invalid);
-  w.u32(m.fixes_held);
-  w.u32(m.fixes_stale);
-  w.u32(m.outliers_rejected);
-  w.u32(m.commands_ok);
-  w.u32(m.commands_nak);
-  w.u32(m.link_bad_frames);
-  w.u32(m.link_tx_dropped);
-  w.u32(m.stack_free_bytes);
+  status_fields(m, w);
   write_health(w, m.tracker);
   write_health(w, m.inclinometer);
   return w.ok() ? w.size() : 0;
@@ -131,69 +163,26 @@ std::size_t encode_status(const StatusMessage& m, std::uint8_t* out, std::size_t
 bool decode_status(const std::uint8_t* payload, std::size_t n, StatusMessage& out) {
   ByteReader r(payload, n);
   StatusMessage m;
-  m.uptime_us = r.u64();
-  m.t_utc_us = r.i64();
-  m.settings_sequence = r.u32();
-  m.settings_crc = r.u32();
-  m.flags = r.u16();
-  m.last_error_source = r.u8();
-  m.last_error_code = r.u8();
-  m.last_error_uptime_ms = r.u32();
-  m.loop_count = r.u32();
-  m.loop_max_us = r.u32();
-  m.fixes_sent = r.u32();
-  m.fixes_invalid = r.u32();
-  m.fixes_held = r.u32();
-  m.fixes_stale = r.u32();
-  m.outliers_rejected = r.u32();
-  m.commands_ok = r.u32();
-  m.commands_nak = r.u32();
-  m.link_bad_frames = r.u32();
-  m.link_tx_dropped = r.u32();
-  m.stack_free_bytes = r.u32();
+  status_fields(m, r);
   if (!read_health(r, m.tracker) || !read_health(r, m.inclinometer) || !r.done()) return false;
   out = m;
   return true;
 }
 
 std::size_t encode_ack(const AckMessage& m, std::uint8_t* out, std::size_t capacity) {
-  ByteWriter w(out, capacity);
-  w.u8(m.command_id);
-  w.u16(m.command_sequence);
-  w.u32(m.settings_crc);
-  return w.ok() ? w.size() : 0;
+  return encode_plain<AckMessage, ack_fields<const AckMessage, ByteWriter>>(m, out, capacity);
 }
 
 bool decode_ack(const std::uint8_t* payload, std::size_t n, AckMessage& out) {
-  ByteReader r(payload, n);
-  AckMessage m;
-  m.command_id = r.u8();
-  m.command_sequence = r.u16();
-  m.settings_crc = r.u32();
-  if (!r.done()) return false;
-  out = m;
-  return true;
+  return decode_plain<AckMessage, ack_fields<AckMessage, ByteReader>>(payload, n, out);
 }
 
 std::size_t encode_nak(const NakMessage& m, std::uint8_t* out, std::size_t capacity) {
-  ByteWriter w(out, capacity);
-  w.u8(m.command_id);
-  w.u16(m.command_sequence);
-  w.u8(m.reason);
-  w.u8(m.field);
-  return w.ok() ? w.size() : 0;
+  return encode_plain<NakMessage, nak_fields<const NakMessage, ByteWriter>>(m, out, capacity);
 }
 
 bool decode_nak(const std::uint8_t* payload, std::size_t n, NakMessage& out) {
-  ByteReader r(payload, n);
-  NakMessage m;
-  m.command_id = r.u8();
-  m.command_sequence = r.u16();
-  m.reason = r.u8();
-  m.field = r.u8();
-  if (!r.done()) return false;
-  out = m;
-  return true;
+  return decode_plain<NakMessage, nak_fields<NakMessage, ByteReader>>(payload, n, out);
 }
 
 }  // namespace dss::protocol
