@@ -44,8 +44,9 @@ struct FixEngineCounters {
   Status last_solve_status = Status::kOk;
 };
 
-// Condition number of S_F^T S_F beyond which a fix gets flag bit 3 (still valid when it solved).
-inline constexpr double kIllConditionedWarning = 1e6;
+// Condition number of S_F^T S_F beyond which a fix gets flag bit 3 (still valid when it solved):
+// a field under ~0.5 deg. The solve itself fails beyond SolveOptions::max_condition (1e6).
+inline constexpr double kIllConditionedWarning = 1e5;
 // Epochs within this of the last full reduction use the fast path.
 inline constexpr double kFastPathMaxS = 60.0;
 // At most this many stars are rejected per fix, and never below this many stars left.

@@ -24,6 +24,10 @@ Status checked_inverse_3x3(const Mat3& a, double max_condition, Mat3& inverse, d
   const double norm_a = norm1(a);
   // Compare against the scale of the matrix so the test is unit free.
   if (!(std::fabs(det) > 0.0) || !(norm_a > 0.0)) return Status::kIllConditioned;
+  // Rank <= 1 (e.g. one star repeated): the adjugate is then rounding noise too, and the quotient
+  // adj / det an arbitrary, possibly small, matrix. |adj| ~ s1 s2 and |A|^2 ~ s1^2, so this
+  // rejects s2 / s1 below ~1 / max_condition, where the condition is beyond the limit anyway.
+  if (!(norm1(adj) * max_condition > norm_a * norm_a)) return Status::kIllConditioned;
   const Mat3 inv = adj / det;
   const double cond = norm_a * norm1(inv);
   if (!std::isfinite(cond) || !(cond <= max_condition)) return Status::kIllConditioned;

@@ -7,6 +7,7 @@
 namespace dss {
 
 // On success writes inverse and condition (= |A|_1 |A^-1|_1); on failure leaves both untouched.
+// Fails (kIllConditioned) when the condition exceeds max_condition or A is numerically of rank <= 1.
 Status checked_inverse_3x3(const Mat3& a, double max_condition, Mat3& inverse, double& condition);
 
 }  // namespace dss

@@ -11,9 +11,13 @@
 namespace dss {
 
 struct SolveOptions {
-  // Largest 1-norm condition number of S_F^T S_F accepted. A 15 deg field gives ~1e3-1e4;
-  // coplanar stars give infinity. Beyond it the solve fails with kIllConditioned.
-  double max_condition = 1e10;
+  // Largest 1-norm condition number of S_F^T S_F accepted; beyond it the solve fails with
+  // kIllConditioned. Ten stars in a 7 deg field give ~5e2, in 1 deg ~2e4, in 0.1 deg ~1e6;
+  // coplanar or repeated stars give infinity. The linear (L = 0) solve turns any inconsistency of
+  // the elevations (model or noise) into a gravity error growing with the condition, which the
+  // first-order covariance no longer describes in a field of arcminutes: noise-free ERFA data
+  // gave 0.1 m at 2e4 and 77 m at 3e6, but 116 km at 8e7 (a 1' cluster).
+  double max_condition = 1e6;
 };
 
 struct GravitySolution {

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 
@@ -63,14 +64,19 @@ TEST(ElevationSolver, UnitNormCostNeverAboveNormalisedUnconstrained) {
   std::uniform_int_distribution<int> n_stars(3, 30);
   std::uniform_real_distribution<double> log_sigma(-6.0, -2.0);
   StarBatch batch;
-  int strictly_better = 0;
+  int strictly_better = 0, ill_conditioned = 0;
   for (int trial = 0; trial < 3000; ++trial) {
     sim::SyntheticScene s = random_scene(rng, 15.0 * kRadPerDeg);
     s.sigma_star_rad = std::pow(10.0, log_sigma(rng));
     s.sigma_incl_rad = std::pow(10.0, log_sigma(rng));
     sim::make_synthetic_batch(s, n_stars(rng), rng, batch);
     GravitySolution free_sol, unit_sol;
-    ASSERT_EQ(solve_gravity(batch, SolveOptions{}, free_sol), Status::kOk);
+    const Status st = solve_gravity(batch, SolveOptions{}, free_sol);
+    if (st == Status::kIllConditioned) {  // a few nearly collinear 3- or 4-star draws
+      ++ill_conditioned;
+      continue;
+    }
+    ASSERT_EQ(st, Status::kOk);
     ASSERT_EQ(solve_gravity_unit_norm(batch, SolveOptions{}, unit_sol), Status::kOk);
     EXPECT_NEAR(unit_sol.g_f.norm(), 1.0, 1e-14);
     // The stationarity condition H g - b = L g holds at the constrained optimum.
@@ -79,6 +85,9 @@ TEST(ElevationSolver, UnitNormCostNeverAboveNormalisedUnconstrained) {
     if (unit_sol.cost < normalised_cost * (1.0 - 1e-9)) ++strictly_better;
   }
   EXPECT_GT(strictly_better, 100);  // the constraint matters once there is noise
+  EXPECT_LT(ill_conditioned, 30);   // under 1 % of random 3-30 star frames in a 15 deg field
+  std::printf("unit-norm vs normalised: %d of 3000 strictly better, %d ill-conditioned draws\n",
+              strictly_better, ill_conditioned);
 }
 
 TEST(ElevationSolver, UnitNormIsTheGlobalMinimumOnTheSphere) {
@@ -162,6 +171,31 @@ TEST(ElevationSolver, BadInputsGiveStatusAndLeaveOutputUntouched) {
   StarBatch nearly = coplanar;
   nearly.star_f.row(0) = Vec3(1.0, 0.0, 1e-9).normalized().transpose();
   expect_fail(nearly, Status::kIllConditioned);
+
+  // One star repeated (rank 1): det and adjugate are both rounding noise, so their quotient must
+  // not pass for an inverse. Every star vector of a real frame, 3 to 10 copies.
+  for (int copies = 3; copies <= 10; ++copies) {
+    for (int which = 0; which < batch.n_stars; ++which) {
+      StarBatch repeated = batch;
+      ASSERT_EQ(repeated.reset(copies, 1), Status::kOk);
+      for (int i = 0; i < copies; ++i) {
+        repeated.star_f.row(i) = batch.star_f.row(which);
+        repeated.star_s.row(i) = batch.star_s.row(which);
+        repeated.frame[static_cast<std::size_t>(i)] = 0;
+      }
+      expect_fail(repeated, Status::kIllConditioned);
+    }
+  }
+
+  // A cluster of stars within one arcminute: solvable on paper, far beyond the default limit.
+  StarBatch cluster = batch;
+  const Vec3 centre = batch.star_f.row(0).transpose();
+  const Vec3 e1 = centre.unitOrthogonal(), e2 = centre.cross(e1);
+  for (int i = 0; i < cluster.n_stars; ++i) {
+    const double a = 2.0 * kPi * i / cluster.n_stars, r = 30.0 * kRadPerArcsec;
+    cluster.star_f.row(i) = (centre + r * (std::cos(a) * e1 + std::sin(a) * e2)).normalized().transpose();
+  }
+  expect_fail(cluster, Status::kIllConditioned);
 
   EXPECT_EQ(batch.reset(kMaxStars + 1, 1), Status::kTooManyStars);
   EXPECT_EQ(batch.reset(3, kMaxFrames + 1), Status::kTooManyStars);
