@@ -73,11 +73,28 @@ std::string format_utc_us(std::int64_t t_utc_us) {
   return buf;
 }
 
+const char* implausible_fix(const protocol::FixMessage& m) {
+  if ((m.flags & protocol::kFixValid) == 0) return nullptr;
+  constexpr double kHalfPi = 1.57079632679489661923, kPi = 2.0 * kHalfPi;
+  if (!(std::fabs(m.lat_rad) <= kHalfPi)) return "implausible FIX: latitude not finite or beyond 90 deg";
+  if (!(std::fabs(m.lon_rad) <= kPi + 1e-9)) return "implausible FIX: longitude not finite or beyond 180 deg";
+  if (!(m.sigma_geo_m >= 0.0f) || !std::isfinite(m.sigma_geo_m) || !(m.cov_nn_m2 >= 0.0f) ||
+      !(m.cov_ee_m2 >= 0.0f) || !std::isfinite(m.cov_nn_m2) || !std::isfinite(m.cov_ee_m2) ||
+      !std::isfinite(m.cov_ne_m2))
+    return "implausible FIX: covariance not finite or negative";
+  if (m.n_stars < 3) return "implausible FIX: fewer than 3 stars";
+  return nullptr;
+}
+
 nlohmann::ordered_json fix_to_json(const protocol::FixMessage& m, std::uint16_t sequence) {
   FixRecord r;
-  if (m.t_utc_us != 0) r.t = format_utc_us(m.t_utc_us);
+  r.t = format_utc_us(m.t_utc_us);  // always stamped: the exposure time of its (first) frame
   r.valid = (m.flags & protocol::kFixValid) != 0;
   if (!r.valid) r.error = fix_error(m);
+  if (const char* why = implausible_fix(m)) {
+    r.valid = false;
+    r.error = why;
+  }
   r.lat_deg = m.lat_rad * kDegPerRad;
   r.lon_deg = m.lon_rad * kDegPerRad;
   r.sigma_geo_m = m.sigma_geo_m;
@@ -175,6 +192,7 @@ nlohmann::ordered_json settings_to_json(const protocol::Settings& s) {
 
 void FrameStreamDecoder::push(const std::uint8_t* data, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i, ++offset_) {
+    since_delimiter_ = data[i] == 0x00u ? 0 : since_delimiter_ + 1;
     const protocol::RxEvent e = rx_.push(data[i]);
     if (e == protocol::RxEvent::kFrame) {
       handle(rx_.frame());
@@ -182,6 +200,15 @@ void FrameStreamDecoder::push(const std::uint8_t* data, std::size_t n) {
       on_error_(offset_, protocol::to_string(rx_.error()));
     }
   }
+}
+
+void FrameStreamDecoder::finish() {
+  if (since_delimiter_ == 0) return;
+  ++counts_.unterminated;
+  if (on_error_)
+    on_error_(offset_, "stream ended inside a frame (" + std::to_string(since_delimiter_) +
+                           " bytes without the closing 0x00)");
+  since_delimiter_ = 0;
 }
 
 void FrameStreamDecoder::handle(const protocol::Frame& f) {
@@ -195,6 +222,10 @@ void FrameStreamDecoder::handle(const protocol::Frame& f) {
       FixMessage m;
       if (!decode_fix(f.payload, f.payload_size, m)) return bad("FIX");
       ++counts_.fixes;
+      if (const char* why = implausible_fix(m)) {
+        ++counts_.implausible_fixes;
+        if (on_error_) on_error_(offset_, why);
+      }
       on_line_(fix_to_json(m, f.sequence));
       return;
     }

@@ -19,6 +19,10 @@ namespace dss::host {
 // ISO 8601 UTC with Z: milliseconds when the microseconds are a whole number of them, else µs.
 std::string format_utc_us(std::int64_t t_utc_us);
 
+// Why a FIX that says valid cannot be (non-finite or out-of-range position or covariance), or
+// nullptr. Such a frame passed its CRC, so the sender wrote it: it is shown invalid, not dropped.
+const char* implausible_fix(const protocol::FixMessage& m);
+
 nlohmann::ordered_json fix_to_json(const protocol::FixMessage& m, std::uint16_t sequence);
 nlohmann::ordered_json status_to_json(const protocol::StatusMessage& m, std::uint16_t sequence);
 nlohmann::ordered_json settings_to_json(const protocol::Settings& s);
@@ -27,6 +31,8 @@ struct DecodeCounts {
   std::uint64_t fixes = 0, statuses = 0, acks = 0, naks = 0, settings = 0;
   std::uint64_t unknown_ids = 0;    // good frames whose id this decoder does not know (skipped)
   std::uint64_t bad_payloads = 0;   // good frames of a known id with a payload of the wrong size
+  std::uint64_t implausible_fixes = 0;  // FIX frames flagged valid whose values cannot be (shown invalid)
+  std::uint64_t unterminated = 0;   // the stream ended inside a frame (finish())
 };
 
 class FrameStreamDecoder {
@@ -38,10 +44,14 @@ class FrameStreamDecoder {
       : on_line_(std::move(on_line)), on_error_(std::move(on_error)) {}
 
   void push(const std::uint8_t* data, std::size_t n);
+  // End of the stream: bytes after the last 0x00 are a frame cut short; counted and reported.
+  void finish();
 
   const DecodeCounts& counts() const { return counts_; }
   const protocol::FrameCounters& frame_counters() const { return rx_.counters(); }
-  std::uint64_t bad_frames() const { return rx_.counters().bad_total() + counts_.bad_payloads; }
+  std::uint64_t bad_frames() const {
+    return rx_.counters().bad_total() + counts_.bad_payloads + counts_.unterminated;
+  }
 
  private:
   void handle(const protocol::Frame& f);
@@ -50,6 +60,7 @@ class FrameStreamDecoder {
   ErrorFn on_error_;
   DecodeCounts counts_;
   std::uint64_t offset_ = 0;
+  std::uint64_t since_delimiter_ = 0;  // bytes pushed after the last 0x00
 };
 
 }  // namespace dss::host

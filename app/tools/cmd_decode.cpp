@@ -22,7 +22,7 @@ int run_decode(int argc, char** argv) {
   app.add_option("input", input, "file with the raw bytes of the fix link, or - for stdin");
   app.add_flag("--fixes-only", fixes_only, "print fix lines only");
   app.add_flag("-q,--quiet", quiet, "do not report each bad frame (the summary still counts them)");
-  app.add_flag("--strict", strict, "exit with status 1 when any bad frame was seen");
+  app.add_flag("--strict", strict, "exit with status 1 when any bad frame or implausible fix was seen");
   CLI11_PARSE(app, argc, argv);
 
   std::FILE* in = stdin;
@@ -58,16 +58,18 @@ int run_decode(int argc, char** argv) {
     }
   }
   if (in != stdin) std::fclose(in);
+  decoder.finish();
   const auto& c = decoder.counts();
   const auto& fc = decoder.frame_counters();
   std::fprintf(stderr,
                "dss decode: %" PRIu64 " fixes, %" PRIu64 " status, %" PRIu64 " ack, %" PRIu64
                " nak, %" PRIu64 " settings; %" PRIu64 " bad frames (crc %u, cut short %u, too long %u, "
-               "too short %u, version %u, bad payload %" PRIu64 "); %" PRIu64 " unknown ids skipped\n",
+               "too short %u, version %u, bad payload %" PRIu64 ", unterminated %" PRIu64 "); %" PRIu64
+               " implausible fixes shown invalid; %" PRIu64 " unknown ids skipped\n",
                c.fixes, c.statuses, c.acks, c.naks, c.settings, decoder.bad_frames(), fc.bad_crc,
                fc.truncated, fc.overruns, fc.too_short, fc.bad_version, c.bad_payloads,
-               c.unknown_ids);
-  return strict && decoder.bad_frames() > 0 ? 1 : 0;
+               c.unterminated, c.implausible_fixes, c.unknown_ids);
+  return strict && (decoder.bad_frames() > 0 || c.implausible_fixes > 0) ? 1 : 0;
 }
 
 }  // namespace dss::tools

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <vector>
 
 #include "host/frame_json.hpp"
@@ -98,4 +99,65 @@ TEST(FrameStreamDecoder, FixStatusUnknownAndBadFrames) {
   EXPECT_EQ(d.counts().unknown_ids, 1u);
   EXPECT_EQ(d.bad_frames(), 2u);
   EXPECT_EQ(errors.size(), 2u);
+}
+
+TEST(FrameStreamDecoder, ImplausibleValidFixesAreShownInvalidAndCounted) {
+  // A frame with a good CRC whose FIX says valid but cannot be: shown invalid with the reason,
+  // counted, never passed on as a position.
+  std::vector<FixMessage> fixes(6, sample_fix());
+  fixes[0].lat_rad = std::numeric_limits<double>::quiet_NaN();
+  fixes[1].lat_rad = 4.0;
+  fixes[2].lon_rad = -7.0;
+  fixes[3].sigma_geo_m = -1.0f;
+  fixes[4].cov_ee_m2 = std::numeric_limits<float>::infinity();
+  fixes[5].n_stars = 2;
+  Bytes stream;
+  std::uint8_t p[kMaxPayload];
+  for (std::size_t k = 0; k < fixes.size(); ++k) {
+    const std::size_t n = encode_fix(fixes[k], p, sizeof p);
+    append_frame(stream, kMsgFix, static_cast<std::uint16_t>(k), p, n);
+  }
+  std::vector<nlohmann::ordered_json> lines;
+  std::vector<std::string> errors;
+  host::FrameStreamDecoder d([&](const nlohmann::ordered_json& j) { lines.push_back(j); },
+                             [&](std::uint64_t, const std::string& e) { errors.push_back(e); });
+  d.push(stream.data(), stream.size());
+  d.finish();
+  ASSERT_EQ(lines.size(), fixes.size());
+  for (const auto& j : lines) {
+    EXPECT_EQ(j["valid"], false) << j.dump();
+    EXPECT_NE(j["error"].get<std::string>().find("implausible FIX"), std::string::npos) << j.dump();
+  }
+  EXPECT_NE(lines[1]["error"].get<std::string>().find("latitude"), std::string::npos);
+  EXPECT_NE(lines[2]["error"].get<std::string>().find("longitude"), std::string::npos);
+  EXPECT_EQ(d.counts().implausible_fixes, fixes.size());
+  EXPECT_EQ(errors.size(), fixes.size());
+  EXPECT_EQ(d.bad_frames(), 0u);  // the frames themselves were intact
+}
+
+TEST(FrameStreamDecoder, TimeZeroIsATimeAndAStreamCutInsideAFrameIsCounted) {
+  FixMessage m = sample_fix();
+  m.t_utc_us = 0;  // DESIGN.md §5: µs since 1970-01-01T00:00:00Z, so 0 is that instant
+  Bytes stream;
+  std::uint8_t p[kMaxPayload];
+  const std::size_t n = encode_fix(m, p, sizeof p);
+  append_frame(stream, kMsgFix, 1, p, n);
+  append_frame(stream, kMsgFix, 2, p, n);
+  stream.resize(stream.size() - 7);  // the capture stopped inside the second frame
+  std::vector<nlohmann::ordered_json> lines;
+  std::vector<std::string> errors;
+  host::FrameStreamDecoder d([&](const nlohmann::ordered_json& j) { lines.push_back(j); },
+                             [&](std::uint64_t, const std::string& e) { errors.push_back(e); });
+  d.push(stream.data(), stream.size());
+  EXPECT_EQ(d.bad_frames(), 0u);  // not known to be cut until the stream ends
+  d.finish();
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0]["t"], "1970-01-01T00:00:00.000Z");
+  EXPECT_EQ(lines[0]["valid"], true);
+  EXPECT_EQ(d.counts().unterminated, 1u);
+  EXPECT_EQ(d.bad_frames(), 1u);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].find("stream ended inside a frame"), std::string::npos);
+  d.finish();  // idempotent
+  EXPECT_EQ(d.counts().unterminated, 1u);
 }
