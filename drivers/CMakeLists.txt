@@ -1,6 +1,7 @@
 # Sensor drivers, written only against hal/ interfaces. Each is a pure byte-at-a-time parser
 # (compiled here) plus a header-only polled adapter templated on the hal::SerialPort concept, so
-# the backend is whatever port the target links (mcu, posix, libusb, fake).
+# the backend is whatever port the target links (mcu, posix, libusb, fake). The request/retry
+# cycle both adapters share is common/request_cycle.hpp.
 add_library(dss_drivers STATIC
   st16rt/nsp_parser.cpp
   st16rt/st16rt_result.cpp

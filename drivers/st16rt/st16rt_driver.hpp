@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <span>
 
+#include "common/request_cycle.hpp"
 #include "hal/serial_port.hpp"
 #include "st16rt/nsp_parser.hpp"
 #include "st16rt/st16rt_result.hpp"
@@ -56,33 +57,35 @@ class St16Driver {
   const TrackerResult& result() const { return result_; }
   St16Counters counters() const {
     St16Counters c = counters_;
+    const drivers::RequestCounters& r = cycle_.counters();
+    c.requests = r.requests;
+    c.results = r.delivered;
+    c.lost = r.lost;
+    c.retries = r.retries;
+    c.timeouts = r.timeouts;
     c.link = parser_.counters();
     return c;
   }
-  bool busy() const { return state_ != State::kIdle; }
+  bool busy() const { return cycle_.busy(); }
   bool disconnected() const { return disconnected_; }
 
  private:
-  enum class State : std::uint8_t { kIdle, kSending, kAwaiting };
   static constexpr std::size_t kReadChunk = 64;
   static constexpr std::size_t kMaxReadPerPoll = 1024;  // bounds the work of one poll()
 
-  void start_request(std::uint64_t now_us);
+  drivers::RequestTiming timing() const { return {cfg_.period_us, cfg_.timeout_us, cfg_.max_retries}; }
+  void load_request();
+  void restart_reassembly();
   void attempt_failed(std::uint64_t now_us);
-  void finish(std::uint64_t now_us, St16Event e);
   void on_frame(const NspFrame& f, std::uint64_t now_us);
 
   Port& port_;
   St16Config cfg_;
   NspParser parser_;
-  State state_ = State::kIdle;
+  drivers::RequestCycle cycle_;
   St16Event event_ = St16Event::kNone;
   bool b_bit_ = false;
   bool disconnected_ = false;
-  std::uint8_t attempts_ = 0;
-  std::uint64_t next_request_us_ = 0;
-  std::uint64_t request_start_us_ = 0;
-  std::uint64_t deadline_us_ = 0;
   std::array<std::uint8_t, wire::kMaxEncodedFrame> tx_{};
   std::size_t tx_len_ = 0, tx_off_ = 0;
   std::array<std::uint8_t, wire::kMaxResultBytes> rx_result_{};
@@ -93,48 +96,35 @@ class St16Driver {
   St16Counters counters_{};
 };
 
+// A new request: READ FILE of the result file, with the B bit toggled so that its reply can be
+// told from a late reply to the previous request.
 template <hal::SerialPort Port>
-void St16Driver<Port>::start_request(std::uint64_t now_us) {
-  ++counters_.requests;
+void St16Driver<Port>::load_request() {
   b_bit_ = !b_bit_;
-  attempts_ = 0;
-  request_start_us_ = now_us;
   const std::uint8_t ctrl = static_cast<std::uint8_t>(
       wire::kCtrlPollFinal | (b_bit_ ? wire::kCtrlB : 0) |
       static_cast<std::uint8_t>(wire::Command::kReadFile));
   const std::uint8_t data[1] = {wire::kResultFileId};
   tx_len_ = nsp_encode(cfg_.tracker_address, cfg_.host_address, ctrl, data, tx_);
   tx_off_ = 0;
-  rx_result_len_ = 0;
-  next_fragment_ = 0;
-  resyncing_ = false;
-  deadline_us_ = now_us + cfg_.timeout_us;
-  state_ = State::kSending;
+  restart_reassembly();
 }
 
 template <hal::SerialPort Port>
-void St16Driver<Port>::finish(std::uint64_t now_us, St16Event e) {
-  state_ = State::kIdle;
-  event_ = e;
-  const std::uint64_t next = request_start_us_ + cfg_.period_us;
-  next_request_us_ = next > now_us ? next : now_us;
+void St16Driver<Port>::restart_reassembly() {
+  rx_result_len_ = 0;
+  next_fragment_ = 0;
+  resyncing_ = false;
 }
 
 template <hal::SerialPort Port>
 void St16Driver<Port>::attempt_failed(std::uint64_t now_us) {
-  if (attempts_ < cfg_.max_retries) {
-    ++attempts_;
-    ++counters_.retries;
+  if (cycle_.fail(now_us, timing())) {
     tx_off_ = 0;  // same frame, same B bit
-    rx_result_len_ = 0;
-    next_fragment_ = 0;
-    resyncing_ = false;
-    deadline_us_ = now_us + cfg_.timeout_us;
-    state_ = State::kSending;
-    return;
+    restart_reassembly();
+  } else {
+    event_ = St16Event::kLost;
   }
-  ++counters_.lost;
-  finish(now_us, St16Event::kLost);
 }
 
 template <hal::SerialPort Port>
@@ -143,7 +133,7 @@ void St16Driver<Port>::on_frame(const NspFrame& f, std::uint64_t now_us) {
     ++counters_.misaddressed;
     return;
   }
-  if (state_ != State::kAwaiting || f.code() != static_cast<std::uint8_t>(wire::Command::kReadFile) ||
+  if (!cycle_.awaiting() || f.code() != static_cast<std::uint8_t>(wire::Command::kReadFile) ||
       f.b_bit() != b_bit_) {
     ++counters_.stale_replies;
     return;
@@ -186,8 +176,8 @@ void St16Driver<Port>::on_frame(const NspFrame& f, std::uint64_t now_us) {
     attempt_failed(now_us);
     return;
   }
-  ++counters_.results;
-  finish(now_us, St16Event::kResult);
+  cycle_.deliver(now_us, timing());
+  event_ = St16Event::kResult;
 }
 
 template <hal::SerialPort Port>
@@ -213,26 +203,19 @@ St16Event St16Driver<Port>::poll(std::uint64_t now_us) {
       if (parser_.push(chunk[i]) == NspEvent::kFrame) on_frame(parser_.frame(), now_us);
   }
   // Time-outs and requests.
-  if (state_ == State::kAwaiting && now_us >= deadline_us_) {
-    ++counters_.timeouts;
-    attempt_failed(now_us);
-  }
-  if (state_ == State::kIdle && event_ == St16Event::kNone && now_us >= next_request_us_)
-    start_request(now_us);
-  if (state_ == State::kSending) {
+  if (cycle_.awaiting() && cycle_.time_out(now_us)) attempt_failed(now_us);
+  if (event_ == St16Event::kNone && cycle_.start_if_due(now_us, timing())) load_request();
+  if (cycle_.sending()) {
     const hal::IoStatus st = hal::write_pending(port_, std::span<const std::uint8_t>(tx_.data(), tx_len_), tx_off_);
     if (st == hal::IoStatus::kOk) {
-      state_ = State::kAwaiting;
+      cycle_.sent();
     } else if (st == hal::IoStatus::kDisconnected) {
       if (!disconnected_) ++counters_.disconnects;
       disconnected_ = true;
     } else if (st != hal::IoStatus::kWouldBlock) {
       ++counters_.write_errors;
     }
-    if (state_ == State::kSending && now_us >= deadline_us_) {
-      ++counters_.timeouts;
-      attempt_failed(now_us);
-    }
+    if (cycle_.sending() && cycle_.time_out(now_us)) attempt_failed(now_us);
   }
   return event_;
 }

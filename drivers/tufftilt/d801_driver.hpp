@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <span>
 
+#include "common/request_cycle.hpp"
 #include "hal/serial_port.hpp"
 #include "tufftilt/d801_parser.hpp"
 
@@ -55,16 +56,21 @@ class D801Driver {
   const D801Reading& reading() const { return reading_; }
   D801DriverCounters counters() const {
     D801DriverCounters c = counters_;
+    const drivers::RequestCounters& r = cycle_.counters();
+    c.requests = r.requests;
+    c.readings = r.delivered;
+    c.lost = r.lost;
+    c.retries = r.retries;
+    c.timeouts = r.timeouts;
     c.line = parser_.counters();
     return c;
   }
-  bool busy() const { return state_ == State::kSending || state_ == State::kAwaiting; }
-  bool started() const { return state_ != State::kStartup; }
+  bool busy() const { return cycle_.busy(); }
+  bool started() const { return !in_startup_; }
   bool disconnected() const { return disconnected_; }
   const char* last_error_reply() const { return parser_.error_text(); }
 
  private:
-  enum class State : std::uint8_t { kStartup, kIdle, kSending, kAwaiting };
   static constexpr std::size_t kReadChunk = 64;
   static constexpr std::size_t kMaxReadPerPoll = 512;
   static constexpr int kStartupSteps = 3;
@@ -75,22 +81,21 @@ class D801Driver {
     tx_off_ = 0;
   }
   void note_link(hal::IoStatus st);
+  drivers::RequestTiming timing() const { return {cfg_.period_us, cfg_.timeout_us, cfg_.max_retries}; }
   void attempt_failed(std::uint64_t now_us);
-  void finish(std::uint64_t now_us, D801DriverEvent e);
   void on_event(D801Event e, std::uint64_t now_us);
   void step_startup(std::uint64_t now_us);
 
   Port& port_;
   D801Config cfg_;
   D801Parser parser_;
-  State state_ = State::kStartup;
+  drivers::RequestCycle cycle_;
+  bool in_startup_ = true;  // the start-up sequence runs first, and again after a reconnection
   D801DriverEvent event_ = D801DriverEvent::kNone;
   bool disconnected_ = false;
   bool need_startup_ = false;
   int startup_step_ = -1;  // -1: not begun
   std::uint64_t startup_until_us_ = 0;
-  std::uint8_t attempts_ = 0;
-  std::uint64_t next_request_us_ = 0, request_start_us_ = 0, deadline_us_ = 0;
   std::array<char, wire::kMaxCommand> tx_{};
   std::size_t tx_len_ = 0, tx_off_ = 0;
   D801Reading reading_{};
@@ -119,30 +124,17 @@ void D801Driver<Port>::note_link(hal::IoStatus st) {
 }
 
 template <hal::SerialPort Port>
-void D801Driver<Port>::finish(std::uint64_t now_us, D801DriverEvent e) {
-  state_ = State::kIdle;
-  event_ = e;
-  const std::uint64_t next = request_start_us_ + cfg_.period_us;
-  next_request_us_ = next > now_us ? next : now_us;
-}
-
-template <hal::SerialPort Port>
 void D801Driver<Port>::attempt_failed(std::uint64_t now_us) {
-  if (attempts_ < cfg_.max_retries) {
-    ++attempts_;
-    ++counters_.retries;
-    tx_off_ = 0;
-    deadline_us_ = now_us + cfg_.timeout_us;
-    state_ = State::kSending;
-    return;
+  if (cycle_.fail(now_us, timing())) {
+    tx_off_ = 0;  // the same request again
+  } else {
+    event_ = D801DriverEvent::kLost;
   }
-  ++counters_.lost;
-  finish(now_us, D801DriverEvent::kLost);
 }
 
 template <hal::SerialPort Port>
 void D801Driver<Port>::on_event(D801Event e, std::uint64_t now_us) {
-  const bool awaiting = state_ == State::kAwaiting;
+  const bool awaiting = cycle_.awaiting();
   switch (e) {
     case D801Event::kReading:
       if (!awaiting) {
@@ -150,8 +142,8 @@ void D801Driver<Port>::on_event(D801Event e, std::uint64_t now_us) {
         return;
       }
       reading_ = parser_.reading();
-      ++counters_.readings;
-      finish(now_us, D801DriverEvent::kReading);
+      cycle_.deliver(now_us, timing());
+      event_ = D801DriverEvent::kReading;
       return;
     case D801Event::kErrorReply:
     case D801Event::kChecksumError:
@@ -196,9 +188,9 @@ void D801Driver<Port>::step_startup(std::uint64_t now_us) {
     startup_until_us_ = now_us + cfg_.startup_gap_us;
   }
   if (now_us >= startup_until_us_) {
-    state_ = State::kIdle;
+    in_startup_ = false;
     startup_step_ = -1;
-    next_request_us_ = now_us;
+    cycle_.schedule_now(now_us);
   }
 }
 
@@ -217,39 +209,26 @@ D801DriverEvent D801Driver<Port>::poll(std::uint64_t now_us) {
       if (e != D801Event::kNone) on_event(e, now_us);
     }
   }
-  if (state_ == State::kAwaiting && now_us >= deadline_us_) {
-    ++counters_.timeouts;
-    attempt_failed(now_us);
-  }
-  if (state_ == State::kIdle && need_startup_) {
+  if (cycle_.awaiting() && cycle_.time_out(now_us)) attempt_failed(now_us);
+  if (cycle_.idle() && need_startup_) {
     need_startup_ = false;
-    state_ = State::kStartup;
+    in_startup_ = true;
   }
-  if (state_ == State::kStartup) {
+  if (in_startup_) {
     step_startup(now_us);
-    if (state_ == State::kStartup) return event_;
+    if (in_startup_) return event_;
   }
-  if (state_ == State::kIdle && event_ == D801DriverEvent::kNone && now_us >= next_request_us_) {
-    ++counters_.requests;
-    attempts_ = 0;
-    request_start_us_ = now_us;
-    deadline_us_ = now_us + cfg_.timeout_us;
-    load(wire::kCmdRead);
-    state_ = State::kSending;
-  }
-  if (state_ == State::kSending) {
+  if (event_ == D801DriverEvent::kNone && cycle_.start_if_due(now_us, timing())) load(wire::kCmdRead);
+  if (cycle_.sending()) {
     const hal::IoStatus st = hal::write_pending(
         port_, std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(tx_.data()), tx_len_), tx_off_);
     note_link(st);
     if (st == hal::IoStatus::kOk) {
-      state_ = State::kAwaiting;
+      cycle_.sent();
     } else if (st != hal::IoStatus::kWouldBlock && st != hal::IoStatus::kDisconnected) {
       ++counters_.write_errors;
     }
-    if (state_ == State::kSending && now_us >= deadline_us_) {
-      ++counters_.timeouts;
-      attempt_failed(now_us);
-    }
+    if (cycle_.sending() && cycle_.time_out(now_us)) attempt_failed(now_us);
   }
   return event_;
 }

@@ -8,7 +8,8 @@ add_executable(dss_driver_tests
   test_d801_driver.cpp
   test_hal.cpp
   test_usb_bridge.cpp
-  test_emulators.cpp)
+  test_emulators.cpp
+  test_request_cycle.cpp)
 target_link_libraries(dss_driver_tests PRIVATE dss_drivers dss_emulators dss_hal_fake dss_hal_posix
   dss_hal_libusb
   GTest::gtest_main dss_warnings)
