@@ -31,6 +31,9 @@ if(NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(firmware)
   add_subdirectory(hil)
 endif()
+if(NOT CMAKE_CROSSCOMPILING AND DSS_HOST_TOOLS)
+  add_subdirectory(spec)
+endif()
 add_subdirectory(fuzz)
 
 # `dss_all_tests` builds every test executable defined under test/ (and nothing else), so a

@@ -1,0 +1,17 @@
+# Spec conformance: checks written from DESIGN.md alone (§3-§7), without reading the
+# implementation. Their own ERFA synthesiser (synth.py: eraAtco13, eraC2t06a and the §3
+# conventions), their own frame builder (proto.py: COBS, CRC-32C from §5) and their own sensor
+# emulators on ptys (tiltemu.py, st16emu.py from §6) feed the dss tool exactly as an outside check
+# would. Each prints PASS/FAIL per check and exits non-zero on any FAIL.
+set(DSS_PYTHON /usr/bin/python3)
+foreach(check IN ITEMS check_solve check_decode check_sim)
+  add_test(NAME spec.${check} COMMAND ${DSS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/${check}.py)
+  set_tests_properties(spec.${check} PROPERTIES LABELS slow TIMEOUT 300
+    ENVIRONMENT "DSS=$<TARGET_FILE:dss>")
+endforeach()
+# The sensor checks wait out real idle timeouts on ptys: alone, so that load cannot starve them.
+foreach(check IN ITEMS tilt_tests st16_tests)
+  add_test(NAME spec.${check} COMMAND ${DSS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/${check}.py)
+  set_tests_properties(spec.${check} PROPERTIES LABELS slow TIMEOUT 600 RUN_SERIAL TRUE
+    ENVIRONMENT "DSS=$<TARGET_FILE:dss>")
+endforeach()
