@@ -1,6 +1,7 @@
 # Host-side I/O shared by the tools: the file formats of DESIGN.md §4. Heap and exceptions allowed.
 find_package(nlohmann_json 3 REQUIRED)
 add_library(dss_host STATIC
+  calibration_settings.cpp
   config.cpp
   fix_record.cpp
   frame_json.cpp

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "host/calibration_settings.hpp"
 #include "host/json_fields.hpp"
 
 namespace dss::host {
@@ -139,7 +140,7 @@ bool parse_object(const json& root, Config& c, std::string& err) {
 
 }  // namespace
 
-ConfigParseResult parse_config(std::string_view text, Config& out) {
+ConfigParseResult parse_config(std::string_view text, Config& out, CalibrationRanges ranges) {
   ConfigParseResult r;
   json root;
   try {
@@ -158,17 +159,23 @@ ConfigParseResult parse_config(std::string_view text, Config& out) {
     r.error = "config: " + err;
     return r;
   }
+  if (ranges == CalibrationRanges::kFirmware) {
+    if (const std::string e = calibration_range_error(calibration_settings(c)); !e.empty()) {
+      r.error = "config: " + e;
+      return r;
+    }
+  }
   out = c;
   r.ok = true;
   return r;
 }
 
-ConfigParseResult load_config_file(const std::string& path, Config& out) {
+ConfigParseResult load_config_file(const std::string& path, Config& out, CalibrationRanges ranges) {
   std::ifstream in(path);
   if (!in) return ConfigParseResult{false, "config: cannot open " + path};
   std::stringstream ss;
   ss << in.rdbuf();
-  ConfigParseResult r = parse_config(ss.str(), out);
+  ConfigParseResult r = parse_config(ss.str(), out, ranges);
   if (!r.ok) r.error = path + ": " + r.error;
   return r;
 }

@@ -1,6 +1,7 @@
 #pragma once
 // The configuration file of DESIGN.md §4: one JSON object, every field optional with the
 // defaults shown there. The parser works on text (no I/O); load_config_file reads a file.
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -30,12 +31,18 @@ struct ConfigParseResult {
   std::string error;  // "config: <what>" when !ok
 };
 
+// Whether the calibration must lie within the firmware's ranges (protocol/settings.hpp). Only a
+// test of the firmware's own refusal (dss upload-calibration --no-local-check) turns it off.
+enum class CalibrationRanges : std::uint8_t { kFirmware, kUnchecked };
+
 // Parses the JSON text. Unknown fields are ignored (files may carry more); a known field of
-// the wrong type or size, a non-finite number, an unsupported body or an unknown refraction
-// model is an error. `out` is written only on success.
-ConfigParseResult parse_config(std::string_view text, Config& out);
+// the wrong type or size, a non-finite number, a calibration field outside the firmware's range,
+// an unsupported body or an unknown refraction model is an error. `out` is written only on success.
+ConfigParseResult parse_config(std::string_view text, Config& out,
+                               CalibrationRanges ranges = CalibrationRanges::kFirmware);
 
 // Reads and parses a file; the error names the file.
-ConfigParseResult load_config_file(const std::string& path, Config& out);
+ConfigParseResult load_config_file(const std::string& path, Config& out,
+                                   CalibrationRanges ranges = CalibrationRanges::kFirmware);
 
 }  // namespace dss::host

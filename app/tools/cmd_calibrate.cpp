@@ -27,7 +27,10 @@ bool parse_site(const std::string& text, calib::CalSite& site, std::string& erro
   std::string part;
   int n = 0;
   while (std::getline(ss, part, ',')) {
-    if (n == 3) break;
+    if (n == 3) {  // a fourth field
+      error = "--site wants LAT_DEG,LON_DEG,H_M (3 fields, got more)";
+      return false;
+    }
     char* end = nullptr;
     v[n] = std::strtod(part.c_str(), &end);
     if (part.empty() || end == part.c_str() || *end != '\0' || !std::isfinite(v[n])) {
@@ -36,7 +39,7 @@ bool parse_site(const std::string& text, calib::CalSite& site, std::string& erro
     }
     ++n;
   }
-  if (n != 3 || std::getline(ss, part, ',')) {
+  if (n != 3 || (!text.empty() && text.back() == ',')) {
     error = "--site wants LAT_DEG,LON_DEG,H_M";
     return false;
   }
@@ -122,6 +125,11 @@ int run_calibrate(int argc, char** argv) {
                stats.frames_without_inclinometer, stats.frames_unusable, stats.stars_used,
                stats.stars_unidentified);
   for (const std::string& e : stats.errors) std::fprintf(stderr, "dss calibrate: %s\n", e.c_str());
+  if (stats.frames_without_temp > 0)
+    std::fprintf(stderr,
+                 "dss calibrate: %d frames without incl.temp_c: taken at T_cal_c = %g deg C, so they "
+                 "carry no information on K_S and K_Z\n",
+                 stats.frames_without_temp, config.incl.t_cal_c);
 
   const calib::CalibrationParams start =
       calib::CalibrationParams::from_inclinometer(config.incl, config.dt_s, config.dphi_rad);

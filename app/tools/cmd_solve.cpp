@@ -146,13 +146,14 @@ int run_solve(int argc, char** argv) {
   std::vector<const host::ObservationFrame*> group;
   std::map<std::int32_t, std::vector<const host::ObservationFrame*>> by_orientation;
   std::vector<std::int32_t> orientation_order;
-  int frames_read = 0;
+  int frames_read = 0, frames_without_temp = 0;
   while (reader.next(line)) {
     if (!line.frame) {
       emit_malformed(line, counts);
       continue;
     }
     ++frames_read;
+    if (line.frame->incl && !line.frame->incl->temp_c) ++frames_without_temp;
     keep.push_back(std::make_unique<host::ObservationFrame>(std::move(*line.frame)));
     const host::ObservationFrame* f = keep.back().get();
     if (per_orientation) {
@@ -181,6 +182,11 @@ int run_solve(int argc, char** argv) {
                "%d stars unidentified\n",
                reader.lines_read(), frames_read, reader.malformed(), counts.fixes_valid,
                counts.fixes_invalid, counts.stars_unidentified);
+  if (frames_without_temp > 0)
+    std::fprintf(stderr,
+                 "dss solve: %d frames without incl.temp_c: taken at T_cal_c = %g deg C (no "
+                 "temperature correction)\n",
+                 frames_without_temp, config.incl.t_cal_c);
   const host::CatalogLookupCounts& cc = catalog.counts();
   using catalog::IdentifyStatus;
   auto by = [&](IdentifyStatus st) { return cc.by_attitude[static_cast<std::size_t>(st)]; };

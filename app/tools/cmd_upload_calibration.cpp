@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "host/calibration_settings.hpp"
 #include "host/config.hpp"
 #include "protocol/commands.hpp"
 #include "protocol/frame.hpp"
@@ -29,23 +30,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using nlohmann::ordered_json;
 
-protocol::CalibrationSettings settings_from(const host::Config& c) {
-  protocol::CalibrationSettings s;
-  for (int i = 0; i < 3; ++i) {
-    s.r_x_rad[i] = c.incl.r_x_rad(i);
-    s.r_y_rad[i] = c.incl.r_y_rad(i);
-  }
-  s.dt_s = c.dt_s;
-  s.dphi_rad = c.dphi_rad;
-  for (int i = 0; i < 2; ++i) {
-    s.scale[i] = c.incl.scale[i];
-    s.k_scale_per_c[i] = c.incl.k_scale_per_c[i];
-    s.k_zero_rad_per_c[i] = c.incl.k_zero_rad_per_c[i];
-  }
-  s.t_cal_c = c.incl.t_cal_c;
-  return s;
-}
-
 ordered_json to_json(const protocol::CalibrationSettings& s) {
   ordered_json j;
   j["r_x"] = {s.r_x_rad[0], s.r_x_rad[1], s.r_x_rad[2]};
@@ -58,12 +42,6 @@ ordered_json to_json(const protocol::CalibrationSettings& s) {
   j["T_cal_c"] = s.t_cal_c;
   return j;
 }
-
-// Field names in the order of the SET_CALIBRATION payload (for messages).
-constexpr const char* kFieldNames[] = {"r_x[0]", "r_x[1]", "r_x[2]", "r_y[0]", "r_y[1]",
-                                       "r_y[2]", "dt_s",   "dphi_rad", "S[0]", "S[1]",
-                                       "K_S[0]", "K_S[1]", "K_Z[0]", "K_Z[1]", "T_cal_c"};
-const char* field_name(int i) { return i >= 0 && i < 15 ? kFieldNames[i] : "?"; }
 
 // The command link: frames out, checked frames in (FIX/STATUS and others skipped by callers).
 class Link {
@@ -234,26 +212,15 @@ int run_upload_calibration(int argc, char** argv) {
     return 1;
   }
   host::Config config;
-  const host::ConfigParseResult pr = host::parse_config(body, config);
+  const host::ConfigParseResult pr = host::parse_config(
+      body, config, no_local_check ? host::CalibrationRanges::kUnchecked : host::CalibrationRanges::kFirmware);
   if (!pr.ok) {
     std::fprintf(stderr, "dss upload-calibration: %s: %s\n", file.c_str(), pr.error.c_str());
     return 1;
   }
-  protocol::CalibrationSettings cal = settings_from(config);
+  protocol::CalibrationSettings cal = host::calibration_settings(config);
   std::uint8_t payload[256];
   const std::size_t n = protocol::encode_group(cal, payload, sizeof payload);
-  if (!no_local_check) {
-    protocol::CalibrationSettings probe;
-    protocol::ByteReader br(payload, n);
-    protocol::FieldReader fr(br);
-    protocol::visit_fields(probe, fr);
-    if (fr.problem() != protocol::FieldReader::kFine) {
-      std::fprintf(stderr, "dss upload-calibration: %s: %s is %s for the firmware; nothing sent\n",
-                   file.c_str(), field_name(fr.bad_field()),
-                   fr.problem() == protocol::FieldReader::kNotFinite ? "not finite" : "out of range");
-      return 1;
-    }
-  }
 
   std::string error;
   auto opened = open_port(port_spec, hal::line_8n1(baud), error);
@@ -276,7 +243,7 @@ int run_upload_calibration(int argc, char** argv) {
     out["settings_crc"] = reply->ack_msg.settings_crc;
   } else {
     out["nak"] = protocol::to_string(static_cast<protocol::NakReason>(reply->nak_msg.reason));
-    if (reply->nak_msg.field != 0xFF) out["field"] = field_name(reply->nak_msg.field);
+    if (reply->nak_msg.field != 0xFF) out["field"] = host::calibration_field_name(reply->nak_msg.field);
   }
   out["sent"] = to_json(cal);
   bool verified = false;
@@ -294,7 +261,7 @@ int run_upload_calibration(int argc, char** argv) {
   if (!reply->ack) {
     std::fprintf(stderr, "dss upload-calibration: refused by the firmware: %s%s%s\n",
                  out["nak"].get<std::string>().c_str(), reply->nak_msg.field != 0xFF ? " at " : "",
-                 reply->nak_msg.field != 0xFF ? field_name(reply->nak_msg.field) : "");
+                 reply->nak_msg.field != 0xFF ? host::calibration_field_name(reply->nak_msg.field) : "");
     return 1;
   }
   if (!verified) {

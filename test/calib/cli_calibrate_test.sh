@@ -82,6 +82,20 @@ if "$dss" calibrate --config "$work/cfg.json" --log "$work/art.jsonl" --site "$s
 grep -q "r_z1" "$work/e2"
 if "$dss" calibrate --config "$work/cfg.json" --log "$work/missing.jsonl" --site "$site" 2> "$work/e3"; then exit 1; fi
 grep -q "missing.jsonl" "$work/e3"
+if "$dss" calibrate --config "$work/cfg.json" --log "$work/art.jsonl" --site "$site,5" 2> "$work/e5"; then exit 1; fi
+grep -q "3 fields" "$work/e5"
+printf '{"calibration": {"T_cal_c": 1e308}}' > "$work/absurd.json"
+if "$dss" calibrate --config "$work/absurd.json" --log "$work/art.jsonl" --site "$site" 2> "$work/e6"; then exit 1; fi
+grep -q "calibration.T_cal_c" "$work/e6"
+# A frame without its temperature is used at T_cal_c, and said so.
+"$py" - "$work/art.jsonl" "$work/notemp.jsonl" <<'PY'
+import json, sys
+lines = [json.loads(l) for l in open(sys.argv[1])]
+del lines[0]["incl"]["temp_c"]
+open(sys.argv[2], "w").write("".join(json.dumps(l) + "\n" for l in lines))
+PY
+"$dss" calibrate --config "$work/cfg.json" --log "$work/notemp.jsonl" --site "$site" > /dev/null 2> "$work/e7"
+grep -q "1 frames without incl.temp_c" "$work/e7"
 printf '{"t": "2021-06-01T04:12:00Z", "stars": [' > "$work/broken.jsonl"
 if "$dss" calibrate --config "$work/cfg.json" --log "$work/broken.jsonl" --site "$site" 2> "$work/e4"; then exit 1; fi
 grep -q "line 1" "$work/e4"

@@ -46,7 +46,7 @@ print("upload: acknowledged, read back bit for bit, in use")
 PY
 
 if "$dss" upload-calibration --port "tcp:127.0.0.1:$port" "$work/bad.json" 2> "$work/local.err"; then exit 1; fi
-grep -q "dt_s is out of range" "$work/local.err"
+grep -q "calibration.dt_s = .* is outside the firmware.s range" "$work/local.err"
 if "$dss" upload-calibration --port "tcp:127.0.0.1:$port" --no-local-check "$work/bad.json" > "$work/nak.out" 2>/dev/null; then exit 1; fi
 check_nak() {
   "$py" - "$work/nak.out" "$work/result.json" <<'PY'

@@ -72,3 +72,25 @@ TEST(Config, BadFieldsAreErrorsAndLeaveTheOutputAlone) {
     EXPECT_EQ(c.dt_s, 42.0);
   }
 }
+
+TEST(Config, CalibrationOutsideTheFirmwareRangesIsRefusedWithTheFieldNamed) {
+  struct Case { const char* text; const char* field; };
+  const Case cases[] = {
+      {R"({"calibration": {"T_cal_c": 1e308}})", "calibration.T_cal_c"},
+      {R"({"calibration": {"S": [1.0, 3.0]}})", "calibration.S[1]"},
+      {R"({"calibration": {"dt_s": 61}})", "calibration.dt_s"},
+      {R"({"calibration": {"r_y": [0, 0, -0.3]}})", "calibration.r_y[2]"},
+      {R"({"calibration": {"K_Z": [0.002, 0]}})", "calibration.K_Z[0]"},
+  };
+  for (const Case& c : cases) {
+    Config cfg;
+    const auto r = parse_config(c.text, cfg);
+    EXPECT_FALSE(r.ok) << c.text;
+    EXPECT_NE(r.error.find(c.field), std::string::npos) << r.error;
+    EXPECT_NE(r.error.find("firmware's range"), std::string::npos) << r.error;
+    // Only the firmware's own refusal test turns the check off.
+    EXPECT_TRUE(parse_config(c.text, cfg, CalibrationRanges::kUnchecked).ok) << c.text;
+  }
+  Config cfg;  // the limits themselves are inside
+  EXPECT_TRUE(parse_config(R"({"calibration": {"T_cal_c": 85, "dt_s": -60, "S": [0.5, 1.5]}})", cfg).ok);
+}

@@ -1,0 +1,70 @@
+#include "host/calibration_settings.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace dss::host {
+
+namespace {
+
+constexpr const char* kFieldNames[] = {"r_x[0]", "r_x[1]", "r_x[2]", "r_y[0]", "r_y[1]",
+                                       "r_y[2]", "dt_s",   "dphi_rad", "S[0]", "S[1]",
+                                       "K_S[0]", "K_S[1]", "K_Z[0]", "K_Z[1]", "T_cal_c"};
+constexpr int kFieldCount = static_cast<int>(sizeof kFieldNames / sizeof kFieldNames[0]);
+
+// Walks the group's field list (visit_fields) and keeps the first field outside its range.
+class RangeCheck {
+ public:
+  void f64(double& x, double lo, double hi) {
+    if (bad_ < 0 && !(x >= lo && x <= hi)) {
+      bad_ = index_;
+      value_ = x, lo_ = lo, hi_ = hi;
+    }
+    ++index_;
+  }
+  void u8(std::uint8_t&, std::uint8_t, std::uint8_t) { ++index_; }
+  void u32(std::uint32_t&, std::uint32_t, std::uint32_t) { ++index_; }
+
+  std::string error() const {
+    if (bad_ < 0) return "";
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "calibration.%s = %.17g is %s the firmware's range [%g, %g]",
+                  calibration_field_name(bad_), value_,
+                  std::isfinite(value_) ? "outside" : "not a finite number, outside", lo_, hi_);
+    return buf;
+  }
+
+ private:
+  int index_ = 0, bad_ = -1;
+  double value_ = 0.0, lo_ = 0.0, hi_ = 0.0;
+};
+
+}  // namespace
+
+protocol::CalibrationSettings calibration_settings(const Config& c) {
+  protocol::CalibrationSettings s;
+  for (int i = 0; i < 3; ++i) {
+    s.r_x_rad[i] = c.incl.r_x_rad(i);
+    s.r_y_rad[i] = c.incl.r_y_rad(i);
+  }
+  s.dt_s = c.dt_s;
+  s.dphi_rad = c.dphi_rad;
+  for (int i = 0; i < 2; ++i) {
+    s.scale[i] = c.incl.scale[i];
+    s.k_scale_per_c[i] = c.incl.k_scale_per_c[i];
+    s.k_zero_rad_per_c[i] = c.incl.k_zero_rad_per_c[i];
+  }
+  s.t_cal_c = c.incl.t_cal_c;
+  return s;
+}
+
+const char* calibration_field_name(int i) { return i >= 0 && i < kFieldCount ? kFieldNames[i] : "?"; }
+
+std::string calibration_range_error(const protocol::CalibrationSettings& s) {
+  protocol::CalibrationSettings copy = s;
+  RangeCheck check;
+  protocol::visit_fields(copy, check);
+  return check.error();
+}
+
+}  // namespace dss::host

@@ -1,0 +1,21 @@
+#pragma once
+// The configuration's calibration as the firmware's SET_CALIBRATION group, its field names, and
+// the firmware's ranges applied on the host: a calibration the firmware would refuse is refused
+// by every host tool too, with the field named, instead of failing later inside a solver.
+#include <string>
+
+#include "host/config.hpp"
+#include "protocol/settings.hpp"
+
+namespace dss::host {
+
+protocol::CalibrationSettings calibration_settings(const Config& c);
+
+// "r_x[0]" ... "T_cal_c": field i of the group, in wire order (the NAK's field index); "?" beyond.
+const char* calibration_field_name(int i);
+
+// Empty when every field is finite and within the firmware's range (protocol/settings.hpp), else
+// e.g. "calibration.T_cal_c = 1e+308 is outside the firmware's range [-60, 85]".
+std::string calibration_range_error(const protocol::CalibrationSettings& s);
+
+}  // namespace dss::host
