@@ -7,6 +7,7 @@
 
 #include "firmware/health_names.hpp"
 #include "host/fix_record.hpp"
+#include "protocol/commands.hpp"
 
 namespace dss::host {
 
@@ -82,13 +83,21 @@ const char* implausible_fix(const protocol::FixMessage& m) {
       !(m.cov_ee_m2 >= 0.0f) || !std::isfinite(m.cov_nn_m2) || !std::isfinite(m.cov_ee_m2) ||
       !std::isfinite(m.cov_ne_m2))
     return "implausible FIX: covariance not finite or negative";
+  const double nn = m.cov_nn_m2, ne = m.cov_ne_m2, ee = m.cov_ee_m2;
+  if (!(ne * ne <= nn * ee * (1.0 + 1e-6)))
+    return "implausible FIX: covariance not positive semi-definite";
+  if (!(m.rms_residual_arcsec >= 0.0f) || !std::isfinite(m.rms_residual_arcsec))
+    return "implausible FIX: RMS residual not finite or negative";
   if (m.n_stars < 3) return "implausible FIX: fewer than 3 stars";
+  if (m.n_frames < 1) return "implausible FIX: no frames";
+  if (m.t_utc_us < protocol::kMinTimeUtcUs || m.t_utc_us > protocol::kMaxTimeUtcUs)
+    return "implausible FIX: time outside 2000-2100";
   return nullptr;
 }
 
 nlohmann::ordered_json fix_to_json(const protocol::FixMessage& m, std::uint16_t sequence) {
   FixRecord r;
-  r.t = format_utc_us(m.t_utc_us);  // always stamped: the exposure time of its (first) frame
+  r.t = format_utc_us(m.t_utc_us);  // always stamped: its frame's exposure (pooled: their mean)
   r.valid = (m.flags & protocol::kFixValid) != 0;
   if (!r.valid) r.error = fix_error(m);
   if (const char* why = implausible_fix(m)) {
@@ -197,7 +206,7 @@ void FrameStreamDecoder::push(const std::uint8_t* data, std::size_t n) {
     if (e == protocol::RxEvent::kFrame) {
       handle(rx_.frame());
     } else if (e == protocol::RxEvent::kError && on_error_) {
-      on_error_(offset_, protocol::to_string(rx_.error()));
+      on_error_(offset_, std::string("bad frame: ") + protocol::to_string(rx_.error()));
     }
   }
 }

@@ -2,7 +2,8 @@
 // Host side of the frame protocol: a byte stream of frames (app/protocol/PROTOCOL.md) to JSON
 // lines. FIX becomes the fix line of DESIGN.md §4 with "type": "fix"; STATUS a "type": "status"
 // line; ACK, NAK and SETTINGS "ack", "nak" and "settings" lines. Bad frames and unknown ids are
-// counted (and each bad frame is reported through the error callback with its byte offset).
+// counted, and each is reported through the error callback with its byte offset: "bad frame: …",
+// "bad FIX payload", "implausible FIX: …", "stream ended inside a frame …".
 #include <cstddef>
 #include <cstdint>
 #include <functional>

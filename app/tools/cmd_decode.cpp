@@ -41,7 +41,7 @@ int run_decode(int argc, char** argv) {
         std::fflush(stdout);  // live use behind a pipe
       },
       [&](std::uint64_t offset, const std::string& what) {
-        if (!quiet) std::fprintf(stderr, "dss decode: bad frame ending at byte %" PRIu64 ": %s\n",
+        if (!quiet) std::fprintf(stderr, "dss decode: byte %" PRIu64 ": %s\n",
                                  offset, what.c_str());
       });
   std::uint8_t buf[4096];

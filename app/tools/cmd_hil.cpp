@@ -293,7 +293,7 @@ int run_hil(int argc, char** argv) {
         std::fflush(stdout);
       },
       [&](std::uint64_t offset, const std::string& what) {
-        std::fprintf(stderr, "dss hil: bad frame on the fix link (byte %llu): %s\n",
+        std::fprintf(stderr, "dss hil: fix link, byte %llu: %s\n",
                      static_cast<unsigned long long>(offset), what.c_str());
       });
 
@@ -379,6 +379,7 @@ int run_hil(int argc, char** argv) {
     ::usleep(200);
   }
   stop_child(child);
+  decoder.finish();  // a frame cut by the stop is reported, not dropped unseen
   if (raw) std::fclose(raw);
   if (!tmpdir.empty()) {
     std::remove(o.storage.c_str());

@@ -16,6 +16,13 @@ struct RequestTiming {
   std::uint8_t max_retries = 0;
 };
 
+// What fail() did with the current attempt.
+enum class AttemptOutcome : std::uint8_t {
+  kRetry,    // a retry is armed: send the same request again from its first byte
+  kLost,     // no retries left: the reading is lost (counted), the cycle is idle
+  kIgnored,  // nothing was in flight (idle): nothing changed
+};
+
 struct RequestCounters {
   std::uint32_t requests = 0;   // readings asked for
   std::uint32_t delivered = 0;  // readings delivered intact
@@ -59,20 +66,19 @@ class RequestCycle {
     return true;
   }
 
-  // The current attempt failed. Returns true when a retry is armed (the driver sends the same
-  // request again from its first byte), false when the reading is lost (counted; idle again).
-  bool fail(std::uint64_t now_us, const RequestTiming& t) {
-    if (idle()) return false;
+  // The current attempt failed (timeout, NAK, a reply that fails its checks).
+  AttemptOutcome fail(std::uint64_t now_us, const RequestTiming& t) {
+    if (idle()) return AttemptOutcome::kIgnored;
     if (attempts_ < t.max_retries) {
       ++attempts_;
       ++counters_.retries;
       deadline_us_ = now_us + t.timeout_us;
       phase_ = Phase::kSending;
-      return true;
+      return AttemptOutcome::kRetry;
     }
     ++counters_.lost;
     end(now_us, t);
-    return false;
+    return AttemptOutcome::kLost;
   }
 
   // The reply was good: idle, the next request one period after this one started.

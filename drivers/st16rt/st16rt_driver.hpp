@@ -119,11 +119,13 @@ void St16Driver<Port>::restart_reassembly() {
 
 template <hal::SerialPort Port>
 void St16Driver<Port>::attempt_failed(std::uint64_t now_us) {
-  if (cycle_.fail(now_us, timing())) {
-    tx_off_ = 0;  // same frame, same B bit
-    restart_reassembly();
-  } else {
-    event_ = St16Event::kLost;
+  switch (cycle_.fail(now_us, timing())) {
+    case drivers::AttemptOutcome::kRetry:
+      tx_off_ = 0;  // same frame, same B bit
+      restart_reassembly();
+      break;
+    case drivers::AttemptOutcome::kLost: event_ = St16Event::kLost; break;
+    case drivers::AttemptOutcome::kIgnored: break;
   }
 }
 

@@ -125,10 +125,10 @@ void D801Driver<Port>::note_link(hal::IoStatus st) {
 
 template <hal::SerialPort Port>
 void D801Driver<Port>::attempt_failed(std::uint64_t now_us) {
-  if (cycle_.fail(now_us, timing())) {
-    tx_off_ = 0;  // the same request again
-  } else {
-    event_ = D801DriverEvent::kLost;
+  switch (cycle_.fail(now_us, timing())) {
+    case drivers::AttemptOutcome::kRetry: tx_off_ = 0; break;  // the same request again
+    case drivers::AttemptOutcome::kLost: event_ = D801DriverEvent::kLost; break;
+    case drivers::AttemptOutcome::kIgnored: break;
   }
 }
 
@@ -210,9 +210,10 @@ D801DriverEvent D801Driver<Port>::poll(std::uint64_t now_us) {
     }
   }
   if (cycle_.awaiting() && cycle_.time_out(now_us)) attempt_failed(now_us);
-  if (cycle_.idle() && need_startup_) {
+  if (cycle_.idle() && need_startup_) {  // also mid-start-up: the unit may have lost what it got
     need_startup_ = false;
     in_startup_ = true;
+    startup_step_ = -1;  // from the first command again
   }
   if (in_startup_) {
     step_startup(now_us);

@@ -1,6 +1,6 @@
 #pragma once
-// Checked inverse of a symmetric positive 3x3 (the normal matrix S^T S), by the adjugate:
-// exact to rounding, branch-free, and with a true 1-norm condition number as a by-product.
+// Checked inverse of a symmetric positive semi-definite 3x3 (the normal matrix S^T S), by the
+// adjugate: exact to rounding, and with a true 1-norm condition number as a by-product.
 #include "core/status.hpp"
 #include "core/types.hpp"
 

@@ -12,11 +12,13 @@ namespace dss {
 
 struct SolveOptions {
   // Largest 1-norm condition number of S_F^T S_F accepted; beyond it the solve fails with
-  // kIllConditioned. Ten stars in a 7 deg field give ~5e2, in 1 deg ~2e4, in 0.1 deg ~1e6;
-  // coplanar or repeated stars give infinity. The linear (L = 0) solve turns any inconsistency of
-  // the elevations (model or noise) into a gravity error growing with the condition, which the
-  // first-order covariance no longer describes in a field of arcminutes: noise-free ERFA data
-  // gave 0.1 m at 2e4 and 77 m at 3e6, but 116 km at 8e7 (a 1' cluster).
+  // kIllConditioned. A policy, not a numerical limit: ten stars within 7 deg of the boresight
+  // give ~5e2, within 1 deg ~2e4, within 0.1 deg ~1e6; coplanar or repeated stars give infinity.
+  // Beyond 1e6 a fix is useless (sigma_geo >~ 40 km for 7.2"/3.6" sensors; only 3-7 % of random
+  // 3-star and < 0.4 % of 4-star draws in an 8-20 deg field get there) and fragile: the solve
+  // amplifies inconsistencies the noise model does not hold (astrometric model, timing) by the
+  // condition. Noise-free ERFA frames near the zenith, where the star term of the covariance
+  // vanishes, gave 0.1 m at 2e4 and 77 m at 3e6, but 116 km at 8e7 with a reported 243 m.
   double max_condition = 1e6;
 };
 

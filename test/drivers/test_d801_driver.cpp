@@ -165,5 +165,31 @@ TEST(D801Driver, ReconnectionRerunsTheStartUpSequence) {
   check_accounting(drv);
 }
 
+TEST(D801Driver, AReconnectionDuringTheStartUpStartsItAgain) {
+  SceneModel scene(SceneConfig{});
+  TiltDevice dev(scene);
+  test::FakeLink link(dev);
+  D801Config cfg;
+  cfg.period_us = 20'000;
+  cfg.startup_gap_us = 50'000;
+  D801Driver<FakeSerialPort> drv(link.port, cfg);
+  int readings = 0;
+  auto count = [&](D801DriverEvent e) { readings += e == D801DriverEvent::kReading; };
+  link.run(drv, 3'000, 1000, count);  // the start-up commands are out, the settling gap runs
+  ASSERT_FALSE(drv.started());
+  link.port.set_disconnected(true);
+  link.run(drv, 5'000, 1000, count);
+  dev.echo = true;  // power-cycled while away: echo on, SIM format again
+  dev.format = D801Format::kSim;
+  link.port.set_disconnected(false);
+  link.port.push_rx("N1212 READY\r\n");  // whatever it prints on power-up
+  link.run(drv, 300'000, 1000, count);
+  EXPECT_EQ(drv.counters().startups, 2u);
+  EXPECT_EQ(dev.format, D801Format::kXdr);
+  EXPECT_FALSE(dev.echo);
+  EXPECT_GT(readings, 5);
+  check_accounting(drv);
+}
+
 }  // namespace
 }  // namespace dss::tufftilt

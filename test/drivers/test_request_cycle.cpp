@@ -37,15 +37,15 @@ TEST(RequestCycle, RetriesAtMostMaxRetriesThenTheReadingIsLost) {
   c.sent();
   EXPECT_FALSE(c.time_out(29));
   ASSERT_TRUE(c.time_out(30));
-  EXPECT_TRUE(c.fail(30, kTiming));  // retry 1: sending the same request again
+  EXPECT_EQ(c.fail(30, kTiming), AttemptOutcome::kRetry);  // retry 1: the same request again
   EXPECT_TRUE(c.sending());
   EXPECT_FALSE(c.time_out(59));      // a fresh deadline per attempt
   c.sent();
-  EXPECT_TRUE(c.fail(40, kTiming));  // retry 2 (e.g. a NAK)
+  EXPECT_EQ(c.fail(40, kTiming), AttemptOutcome::kRetry);  // retry 2 (e.g. a NAK)
   c.sent();
-  EXPECT_FALSE(c.fail(45, kTiming));  // no retries left
+  EXPECT_EQ(c.fail(45, kTiming), AttemptOutcome::kLost);  // no retries left
   EXPECT_TRUE(c.idle());
-  EXPECT_FALSE(c.fail(46, kTiming));  // idle: nothing to fail, nothing counted
+  EXPECT_EQ(c.fail(46, kTiming), AttemptOutcome::kIgnored);  // idle: nothing counted
   c.deliver(47, kTiming);             // a late reply to a given-up request delivers nothing
   const RequestCounters& n = c.counters();
   EXPECT_EQ(n.requests, 1u);

@@ -104,13 +104,17 @@ TEST(FrameStreamDecoder, FixStatusUnknownAndBadFrames) {
 TEST(FrameStreamDecoder, ImplausibleValidFixesAreShownInvalidAndCounted) {
   // A frame with a good CRC whose FIX says valid but cannot be: shown invalid with the reason,
   // counted, never passed on as a position.
-  std::vector<FixMessage> fixes(6, sample_fix());
+  std::vector<FixMessage> fixes(10, sample_fix());
   fixes[0].lat_rad = std::numeric_limits<double>::quiet_NaN();
   fixes[1].lat_rad = 4.0;
   fixes[2].lon_rad = -7.0;
   fixes[3].sigma_geo_m = -1.0f;
   fixes[4].cov_ee_m2 = std::numeric_limits<float>::infinity();
   fixes[5].n_stars = 2;
+  fixes[6].cov_ne_m2 = 30000.0f;  // |cov_ne| > sqrt(nn ee): not positive semi-definite
+  fixes[7].rms_residual_arcsec = std::numeric_limits<float>::quiet_NaN();
+  fixes[8].n_frames = 0;
+  fixes[9].t_utc_us = std::numeric_limits<std::int64_t>::max();
   Bytes stream;
   std::uint8_t p[kMaxPayload];
   for (std::size_t k = 0; k < fixes.size(); ++k) {
@@ -135,7 +139,7 @@ TEST(FrameStreamDecoder, ImplausibleValidFixesAreShownInvalidAndCounted) {
   EXPECT_EQ(d.bad_frames(), 0u);  // the frames themselves were intact
 }
 
-TEST(FrameStreamDecoder, TimeZeroIsATimeAndAStreamCutInsideAFrameIsCounted) {
+TEST(FrameStreamDecoder, TimeZeroIsPrintedAndAStreamCutInsideAFrameIsCounted) {
   FixMessage m = sample_fix();
   m.t_utc_us = 0;  // DESIGN.md §5: µs since 1970-01-01T00:00:00Z, so 0 is that instant
   Bytes stream;
@@ -153,11 +157,12 @@ TEST(FrameStreamDecoder, TimeZeroIsATimeAndAStreamCutInsideAFrameIsCounted) {
   d.finish();
   ASSERT_EQ(lines.size(), 1u);
   EXPECT_EQ(lines[0]["t"], "1970-01-01T00:00:00.000Z");
-  EXPECT_EQ(lines[0]["valid"], true);
+  EXPECT_EQ(lines[0]["valid"], false);  // a clock never set: outside 2000-2100, not a position
+  EXPECT_EQ(lines[0]["error"], "implausible FIX: time outside 2000-2100");
   EXPECT_EQ(d.counts().unterminated, 1u);
   EXPECT_EQ(d.bad_frames(), 1u);
-  ASSERT_EQ(errors.size(), 1u);
-  EXPECT_NE(errors[0].find("stream ended inside a frame"), std::string::npos);
+  ASSERT_EQ(errors.size(), 2u);  // the implausible time, then the cut
+  EXPECT_NE(errors[1].find("stream ended inside a frame"), std::string::npos);
   d.finish();  // idempotent
   EXPECT_EQ(d.counts().unterminated, 1u);
 }

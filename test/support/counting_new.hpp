@@ -5,7 +5,8 @@
 
 namespace dss::test {
 
-// Calls of the global operator new (every form) since the program started.
+// Calls of the global operator new (plain, array, over-aligned; nothrow forms forward to them)
+// since the program started.
 long operator_new_calls();
 
 }  // namespace dss::test
