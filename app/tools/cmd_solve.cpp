@@ -153,7 +153,9 @@ int run_solve(int argc, char** argv) {
       continue;
     }
     ++frames_read;
-    if (line.frame->incl && !line.frame->incl->temp_c) ++frames_without_temp;
+    if (line.frame->incl && !line.frame->incl->temp_c && ++frames_without_temp <= 5)
+      std::fprintf(stderr, "dss solve: line %d: no incl.temp_c: taken at T_cal_c = %g deg C\n",
+                   line.frame->line, config.incl.t_cal_c);
     keep.push_back(std::make_unique<host::ObservationFrame>(std::move(*line.frame)));
     const host::ObservationFrame* f = keep.back().get();
     if (per_orientation) {

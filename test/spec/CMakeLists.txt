@@ -4,7 +4,7 @@
 # emulators on ptys (tiltemu.py, st16emu.py from §6) feed the dss tool exactly as an outside check
 # would. Each prints PASS/FAIL per check and exits non-zero on any FAIL.
 set(DSS_PYTHON /usr/bin/python3)
-foreach(check IN ITEMS check_solve check_decode check_sim)
+foreach(check IN ITEMS check_solve check_decode check_sim check_calibrate)
   add_test(NAME spec.${check} COMMAND ${DSS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/${check}.py)
   set_tests_properties(spec.${check} PROPERTIES LABELS slow TIMEOUT 300
     ENVIRONMENT "DSS=$<TARGET_FILE:dss>")
