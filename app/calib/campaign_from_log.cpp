@@ -91,10 +91,7 @@ bool campaign_from_log(std::istream& log, const host::Config& cfg, const CalSite
     frame.incl.x_rad = f.incl->x_deg * kRadPerDeg;
     frame.incl.y_rad = f.incl->y_deg * kRadPerDeg;
     frame.incl.temp_c = f.incl->temp_c.value_or(cfg.incl.t_cal_c);
-    if (!f.incl->temp_c) {
-      ++stats.frames_without_temp;
-      note(stats, "line " + std::to_string(f.line) + ": no incl.temp_c: taken at T_cal_c (no temperature terms)");
-    }
+    const bool without_temp = !f.incl->temp_c;
     for (const host::StarRecord& s : f.stars) {
       const std::optional<astro::StarPlace> place = place_of(s);
       if (!place) {
@@ -114,6 +111,7 @@ bool campaign_from_log(std::istream& log, const host::Config& cfg, const CalSite
     }
     stats.stars_used += static_cast<int>(frame.stars.size());
     ++stats.frames_used;
+    if (without_temp && ++stats.frames_without_temp <= 5) stats.lines_without_temp.push_back(f.line);
     c.frames.push_back(std::move(frame));
   }
   if (c.frames.empty()) {

@@ -23,7 +23,8 @@ struct LogCampaignStats {
   int malformed_lines = 0;
   int frames_without_inclinometer = 0;
   int frames_unusable = 0;        // fewer than one identified star, or an astronomy failure
-  int frames_without_temp = 0;    // incl.temp_c absent: taken at T_cal_c (no temperature terms)
+  int frames_without_temp = 0;    // used frames with no incl.temp_c: taken at T_cal_c
+  std::vector<int> lines_without_temp;  // the first few of their line numbers
   int stars_used = 0;
   int stars_unidentified = 0;     // no ra/dec and no catalog entry for the id
   std::vector<std::string> errors;  // the first few "line N: ..." messages

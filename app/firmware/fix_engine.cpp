@@ -197,8 +197,10 @@ bool FixEngine::solve_pool(protocol::FixMessage& out, std::uint16_t flags) {
   const double lat = astronomic.lat_rad - settings_.deflection.xi_arcsec * kRadPerArcsec;
   const double lon = wrap_pi(astronomic.lon_rad -
                              settings_.deflection.eta_arcsec * kRadPerArcsec / std::cos(lat));
-  m.lat_rad = lat + settings_.calibration.dphi_rad;
-  m.lon_rad = lon;
+  double lat_out = lat + settings_.calibration.dphi_rad, lon_out = lon;
+  fold_over_pole(lat_out, lon_out);  // within |xi| + |dphi| of a pole
+  m.lat_rad = lat_out;
+  m.lon_rad = lon_out;
   m.cov_nn_m2 = static_cast<float>(cov.cov_north_east_m2(0, 0));
   m.cov_ne_m2 = static_cast<float>(cov.cov_north_east_m2(0, 1));
   m.cov_ee_m2 = static_cast<float>(cov.cov_north_east_m2(1, 1));

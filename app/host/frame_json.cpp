@@ -90,7 +90,7 @@ const char* implausible_fix(const protocol::FixMessage& m) {
     return "implausible FIX: RMS residual not finite or negative";
   if (m.n_stars < 3) return "implausible FIX: fewer than 3 stars";
   if (m.n_frames < 1) return "implausible FIX: no frames";
-  if (m.t_utc_us < protocol::kMinTimeUtcUs || m.t_utc_us > protocol::kMaxTimeUtcUs)
+  if (m.t_utc_us < protocol::kMinTimeUtcUs || m.t_utc_us >= protocol::kMaxTimeUtcUs)
     return "implausible FIX: time outside 2000-2100";
   return nullptr;
 }

@@ -202,11 +202,11 @@ bool parse_frame(const json& root, const astro::LeapSecondTable& table, Observat
       err = "incl needs x_deg and y_deg";
       return false;
     }
-    // Colder than a Martian night or hotter than any electronics: a corrupted value, which the
-    // temperature terms (K_S, K_Z) would otherwise turn into a wrong gravity vector.
-    constexpr double kMinTempC = -150.0, kMaxTempC = 150.0;
-    if (r.temp_c && !(*r.temp_c >= kMinTempC && *r.temp_c <= kMaxTempC)) {
-      err = "incl.temp_c = " + std::to_string(*r.temp_c) + " is outside [-150, 150] deg C";
+    if (r.temp_c && !(*r.temp_c >= kMinInclTempC && *r.temp_c <= kMaxInclTempC)) {
+      char msg[96];
+      std::snprintf(msg, sizeof msg, "incl.temp_c = %g is outside [%g, %g] deg C", *r.temp_c,
+                    kMinInclTempC, kMaxInclTempC);
+      err = msg;
       return false;
     }
     r.x_deg = *x;

@@ -22,6 +22,11 @@ struct StarRecord {
   std::optional<double> mag;
 };
 
+// Inclinometer temperatures a log may carry: colder than a Martian night or hotter than any
+// electronics is a corrupted value (the temperature terms K_S, K_Z would turn it into a wrong
+// gravity vector). Writers (dss simulate) keep inside it too.
+inline constexpr double kMinInclTempC = -150.0, kMaxInclTempC = 150.0;
+
 struct InclRecord {
   double x_deg = 0.0;
   double y_deg = 0.0;

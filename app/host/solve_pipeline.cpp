@@ -291,8 +291,9 @@ FixRecord solve_frames(std::span<const ObservationFrame* const> frames, const Co
 
   // Astronomic -> geodetic (phi = Phi - xi, lambda = Lambda - eta / cos phi), then the
   // calibration's latitude bias.
-  const double lat = fix.astro.lat_rad - config.xi_arcsec * kRadPerArcsec + config.dphi_rad;
-  const double lon = wrap_pi(fix.astro.lon_rad - config.eta_arcsec * kRadPerArcsec / std::cos(lat));
+  double lat = fix.astro.lat_rad - config.xi_arcsec * kRadPerArcsec + config.dphi_rad;
+  double lon = wrap_pi(fix.astro.lon_rad - config.eta_arcsec * kRadPerArcsec / std::cos(lat));
+  fold_over_pole(lat, lon);  // within |xi| + |dphi| of a pole
   rec.valid = true;
   rec.lat_deg = lat * kDegPerRad;
   rec.lon_deg = lon * kDegPerRad;

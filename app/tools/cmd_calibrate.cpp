@@ -125,11 +125,15 @@ int run_calibrate(int argc, char** argv) {
                stats.frames_without_inclinometer, stats.frames_unusable, stats.stars_used,
                stats.stars_unidentified);
   for (const std::string& e : stats.errors) std::fprintf(stderr, "dss calibrate: %s\n", e.c_str());
-  if (stats.frames_without_temp > 0)
+  if (stats.frames_without_temp > 0) {
+    std::string lines;
+    for (int l : stats.lines_without_temp) lines += (lines.empty() ? "line " : ", line ") + std::to_string(l);
+    if (stats.frames_without_temp > static_cast<int>(stats.lines_without_temp.size())) lines += ", ...";
     std::fprintf(stderr,
-                 "dss calibrate: %d frames without incl.temp_c: taken at T_cal_c = %g deg C, so they "
-                 "carry no information on K_S and K_Z\n",
-                 stats.frames_without_temp, config.incl.t_cal_c);
+                 "dss calibrate: %d frames without incl.temp_c (%s): taken at T_cal_c = %g deg C, so "
+                 "they carry no information on K_S and K_Z\n",
+                 stats.frames_without_temp, lines.c_str(), config.incl.t_cal_c);
+  }
 
   const calib::CalibrationParams start =
       calib::CalibrationParams::from_inclinometer(config.incl, config.dt_s, config.dphi_rad);

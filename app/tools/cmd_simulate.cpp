@@ -201,6 +201,14 @@ int run_simulate(int argc, char** argv) {
   scene.eop = cfg.eop;
   scene.temp_start_c = temp_c;
   scene.temp_drift_c_per_s = temp_drift_c_per_h / 3600.0;
+  const double temp_end_c = temp_c + temp_drift_c_per_h * duration_s / 3600.0;
+  if (!(temp_end_c >= host::kMinInclTempC && temp_end_c <= host::kMaxInclTempC)) {
+    std::fprintf(stderr,
+                 "dss simulate: the inclinometer would reach %g deg C by the end, outside the [%g, "
+                 "%g] a log may carry; lower --temp-drift-c-per-h or --duration-s\n",
+                 temp_end_c, host::kMinInclTempC, host::kMaxInclTempC);
+    return 2;
+  }
 
   sim::PlanOptions plan_options;
   sim::parse_plan_kind(plan_name, plan_options.kind);

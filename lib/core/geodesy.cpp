@@ -44,6 +44,17 @@ double wrap_pi(double a_rad) {
   return w;
 }
 
+void fold_over_pole(double& lat_rad, double& lon_rad) {
+  if (lat_rad > 0.5 * kPi) {
+    lat_rad = kPi - lat_rad;
+  } else if (lat_rad < -0.5 * kPi) {
+    lat_rad = -kPi - lat_rad;
+  } else {
+    return;
+  }
+  lon_rad = wrap_pi(lon_rad + kPi);
+}
+
 Vec2 north_east_offset_m(const Ellipsoid& e, double lat0_rad, double lon0_rad, double lat_rad,
                          double lon_rad) {
   const double dlat = lat_rad - lat0_rad;

@@ -35,4 +35,8 @@ Vec2 north_east_offset_m(const Ellipsoid& e, double lat0_rad, double lon0_rad, d
 // Wrap an angle to (-pi, pi].
 double wrap_pi(double a_rad);
 
+// A latitude pushed past a pole by a correction (deflection, the calibration's dphi) folded back
+// over it: |lat| <= pi/2, and the longitude moves to the other side (wrapped to (-pi, pi]).
+void fold_over_pole(double& lat_rad, double& lon_rad);
+
 }  // namespace dss

@@ -85,3 +85,25 @@ TEST(Geodesy, RadiiAndGreatCircle) {
   EXPECT_NEAR(ne.x(), 1e-7 * 6335439.327, 1e-6);
   EXPECT_NEAR(ne.y(), 2e-7 * 6378137.0, 1e-6);
 }
+
+TEST(Geodesy, ALatitudePastAPoleIsFoldedBackOverIt) {
+  const double eps = 1e-4;
+  double lat = 0.5 * kPi + eps, lon = 0.3;  // just past the north pole
+  fold_over_pole(lat, lon);
+  EXPECT_NEAR(lat, 0.5 * kPi - eps, 1e-15);
+  EXPECT_NEAR(lon, 0.3 - kPi, 1e-15);
+  lat = -0.5 * kPi - eps, lon = -3.0;  // past the south pole, across the antimeridian
+  fold_over_pole(lat, lon);
+  EXPECT_NEAR(lat, -0.5 * kPi + eps, 1e-15);
+  EXPECT_NEAR(lon, wrap_pi(-3.0 + kPi), 1e-15);
+  lat = 0.5 * kPi, lon = 1.0;  // the pole itself and everything inside stay as they are
+  fold_over_pole(lat, lon);
+  EXPECT_EQ(lat, 0.5 * kPi);
+  EXPECT_EQ(lon, 1.0);
+  // The same point on the sphere before and after.
+  lat = 0.5 * kPi + 0.01, lon = 2.0;
+  const Vec3 before(std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat));
+  fold_over_pole(lat, lon);
+  const Vec3 after(std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat));
+  EXPECT_LT((before - after).norm(), 1e-14);
+}
