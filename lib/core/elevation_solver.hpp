@@ -14,11 +14,10 @@ struct SolveOptions {
   // Largest 1-norm condition number of S_F^T S_F accepted; beyond it the solve fails with
   // kIllConditioned. A policy, not a numerical limit: ten stars within 7 deg of the boresight
   // give ~5e2, within 1 deg ~2e4, within 0.1 deg ~1e6; coplanar or repeated stars give infinity.
-  // Beyond 1e6 a fix is useless (sigma_geo >~ 40 km for 7.2"/3.6" sensors; only 3-7 % of random
-  // 3-star and < 0.4 % of 4-star draws in an 8-20 deg field get there) and fragile: the solve
-  // amplifies inconsistencies the noise model does not hold (astrometric model, timing) by the
-  // condition. Noise-free ERFA frames near the zenith, where the star term of the covariance
-  // vanishes, gave 0.1 m at 2e4 and 77 m at 3e6, but 116 km at 8e7 with a reported 243 m.
+  // Near 1e6 a fix is already poor (30 deg tilt: sigma_geo 12-25 km at 4e4-2e5) and beyond it
+  // fragile: the solve amplifies inconsistencies the noise model does not hold (astrometric
+  // model, timing) by the condition. With the former limit 1e10, noise-free ERFA frames near the
+  // zenith gave 77 m at 3e6 but 116 km at 8e7 with a reported 243 m (scripts/condition-study).
   double max_condition = 1e6;
 };
 
