@@ -1,4 +1,12 @@
 
+# What `dss hil` and `dss decode` print live (table or JSON lines), the truth, the plot, the
+# followed stream: a library so the table renderer is unit-tested (test/tools).
+add_library(dss_tools_live STATIC fix_table.cpp fix_truth.cpp fix_plot.cpp live_output.cpp stream_reader.cpp)
+target_include_directories(dss_tools_live PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(dss_tools_live PUBLIC dss_host PRIVATE dss_warnings)
+target_compile_definitions(dss_tools_live PRIVATE
+  DSS_PLOT_FIXES_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot-fixes")
+
 add_executable(dss
   dss_main.cpp
   cmd_calibrate.cpp
@@ -13,7 +21,7 @@ add_executable(dss
   cmd_upload_calibration.cpp
   port_spec.cpp)
 target_include_directories(dss PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(dss PRIVATE dss_host dss_calib dss_host_catalog dss_host_sim dss_astro_iau2000a dss_sim
+target_link_libraries(dss PRIVATE dss_tools_live dss_host dss_calib dss_host_catalog dss_host_sim dss_astro_iau2000a dss_sim
   dss_sim_catalog dss_real_sky
   dss_drivers dss_protocol dss_hal_posix dss_hal_libusb dss_emulators CLI11::CLI11 dss_warnings)
 # The tracker emulated by the host tools reports stars the firmware's catalog holds.

@@ -1,64 +1,90 @@
 // `dss decode [FILE|-]`: the firmware's fix link (a byte stream of COBS frames) to JSON lines:
 // fix lines of DESIGN.md §4 with "type": "fix", status lines with "type": "status" (and ack,
 // nak, settings lines). Bad frames are reported on stderr with their byte offset and counted in
-// a summary; ids this decoder does not know are skipped.
+// a summary; ids this decoder does not know are skipped. On a terminal the live table instead
+// (live_output.hpp); -f follows a growing file, a FIFO or a port until interrupted.
 #include <CLI/CLI.hpp>
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cinttypes>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 #include <string>
 
 #include "host/frame_json.hpp"
+#include "tools/fix_plot.hpp"
+#include "tools/fix_truth.hpp"
+#include "tools/live_output.hpp"
+#include "tools/stream_reader.hpp"
 #include "tools/subcommands.hpp"
 
 namespace dss::tools {
 
 int run_decode(int argc, char** argv) {
-  CLI::App app{"Decode the firmware's frame stream (FILE or - for stdin) into JSON lines."};
+  CLI::App app{"Decode the firmware's frame stream (FILE or - for stdin) into JSON lines (a live table "
+               "on a terminal)."};
   app.name("dss decode");
   std::string input = "-";
-  bool fixes_only = false, quiet = false, strict = false;
+  bool fixes_only = false, quiet = false, strict = false, follow = false, json = false;
+  std::string truth_path, plot_path;
   app.add_option("input", input, "file with the raw bytes of the fix link, or - for stdin");
+  app.add_flag("-f,--follow", follow, "at the end wait for more (a growing file, a FIFO, a port) until interrupted");
+  app.add_flag("--json", json, "JSON lines even on a terminal (default there: the live table)");
+  app.add_option("--truth", truth_path, "truth file (JSON with lat_deg, lon_deg): add each fix's error_m, within_3_sigma");
+  app.add_option("--plot", plot_path, "draw the fixes (and the truth) into this PNG at the end (scripts/plot-fixes)");
   app.add_flag("--fixes-only", fixes_only, "print fix lines only");
   app.add_flag("-q,--quiet", quiet, "do not report each bad frame (the summary still counts them)");
   app.add_flag("--strict", strict, "exit with status 1 when any bad frame or implausible fix was seen");
   CLI11_PARSE(app, argc, argv);
 
-  std::FILE* in = stdin;
+  std::optional<Truth> truth;
+  if (!truth_path.empty()) {
+    std::string why;
+    if (!(truth = read_truth_file(truth_path, why))) {
+      std::fprintf(stderr, "dss decode: %s\n", why.c_str());
+      return 1;
+    }
+  }
+  FixPlot plot(plot_path);
+  if (std::string why; plot.wanted() && !plot.check(why)) {
+    std::fprintf(stderr, "dss decode: %s\n", why.c_str());
+    return 1;
+  }
+  int fd = STDIN_FILENO;
   if (input != "-") {
-    in = std::fopen(input.c_str(), "rb");
-    if (!in) {
+    fd = ::open(input.c_str(), O_RDONLY);
+    if (fd < 0) {
       std::fprintf(stderr, "dss decode: cannot open %s: %s\n", input.c_str(), std::strerror(errno));
       return 1;
     }
   }
+  LiveOutput out(stdout, "dss decode", {.json = json, .fixes_only = fixes_only});
+  FixSummary summary;
   host::FrameStreamDecoder decoder(
-      [&](const nlohmann::ordered_json& j) {
-        if (fixes_only && j["type"] != "fix") return;
-        std::fputs(j.dump().c_str(), stdout);
-        std::fputc('\n', stdout);
-        std::fflush(stdout);  // live use behind a pipe
+      [&](const nlohmann::ordered_json& line) {
+        if (line["type"] != "fix") return out.emit(line);
+        nlohmann::ordered_json j = line;
+        if (truth) add_error_against_truth(j, *truth);
+        summary.add(j);
+        if (plot.wanted()) plot.add(j);
+        out.emit(j);
       },
       [&](std::uint64_t offset, const std::string& what) {
-        if (!quiet) std::fprintf(stderr, "dss decode: byte %" PRIu64 ": %s\n",
-                                 offset, what.c_str());
+        if (!quiet) out.error("byte " + std::to_string(offset) + ": " + what);
       });
-  std::uint8_t buf[4096];
-  for (;;) {
-    const std::size_t n = std::fread(buf, 1, sizeof buf, in);
-    if (n > 0) decoder.push(buf, n);
-    if (n < sizeof buf) {
-      if (std::ferror(in)) {
-        std::fprintf(stderr, "dss decode: read error on %s\n", input.c_str());
-        if (in != stdin) std::fclose(in);
-        return 1;
-      }
-      if (std::feof(in)) break;
-    }
+  std::string read_error;
+  const StreamEnd end = read_stream(fd, follow, [&](const std::uint8_t* b, std::size_t n) { decoder.push(b, n); },
+                                    read_error);
+  if (fd != STDIN_FILENO) ::close(fd);
+  if (end == StreamEnd::kError) {
+    std::fprintf(stderr, "dss decode: read error on %s: %s\n", input.c_str(), read_error.c_str());
+    return 1;
   }
-  if (in != stdin) std::fclose(in);
   decoder.finish();
+  out.finish(summary);
   const auto& c = decoder.counts();
   const auto& fc = decoder.frame_counters();
   std::fprintf(stderr,
@@ -69,6 +95,10 @@ int run_decode(int argc, char** argv) {
                c.fixes, c.statuses, c.acks, c.naks, c.settings, decoder.bad_frames(), fc.bad_crc,
                fc.truncated, fc.overruns, fc.too_short, fc.bad_version, c.bad_payloads,
                c.unterminated, c.implausible_fixes, c.unknown_ids);
+  if (std::string why; plot.wanted() && !plot.write(truth, summary.text(), why)) {
+    std::fprintf(stderr, "dss decode: %s\n", why.c_str());
+    return 1;
+  }
   return strict && (decoder.bad_frames() > 0 || c.implausible_fixes > 0) ? 1 : 0;
 }
 

@@ -2,7 +2,8 @@
 // mps2-an500 by default, `--host` for dss-firmware-host), the ST-16RT and Tuff Tilt emulators on
 // its sensor UARTs (UART1, UART2) looking at a simulated site through the real sky, and the frame
 // decoder on its fix link (UART0); sets its time, noise and calibration over the command channel
-// and prints every line it sends (fix lines with their error against the truth) as they come.
+// and prints every line it sends (fix lines with their error against the truth) as they come:
+// JSON lines, or the live table on a terminal (live_output.hpp); --plot draws the run at the end.
 // Faults on every link on request: bytes dropped/flipped by the emulators, an inclinometer
 // unplugged and a stalled tracker for a while, bits flipped on the fix link, a corrupted command.
 #include <CLI/CLI.hpp>
@@ -32,6 +33,9 @@
 #include "host/frame_json.hpp"
 #include "protocol/commands.hpp"
 #include "protocol/frame.hpp"
+#include "tools/fix_plot.hpp"
+#include "tools/fix_truth.hpp"
+#include "tools/live_output.hpp"
 #include "tools/subcommands.hpp"
 
 extern char** environ;
@@ -47,7 +51,8 @@ struct HilOptions {
   double timeout_s = 0.0;
   std::uint32_t chunk_delay_us = 0;
   int pool = 1;
-  bool quiet_status = false;
+  bool quiet_status = false, json = false;
+  std::string plot_path;
   // Scene.
   double lat_deg = NAN, lon_deg = NAN, heading_deg = NAN, beta_deg = 1.5, gamma_deg = -0.8;
   std::int64_t t0_utc_us = 1'622'520'720'000'000;
@@ -137,6 +142,8 @@ int run_hil(int argc, char** argv) {
   app.add_option("--chunk-delay-us", o.chunk_delay_us, "emulated flash programming time per 32 bytes");
   app.add_option("--pool", o.pool, "frames pooled per fix (SET_BATCH)")->check(CLI::Range(1, 16));
   app.add_flag("--quiet-status", o.quiet_status, "do not print status lines");
+  app.add_flag("--json", o.json, "JSON lines even on a terminal (default there: the live table)");
+  app.add_option("--plot", o.plot_path, "draw the fixes, the truth and their 3-sigma ellipses into this PNG at the end");
   app.add_option("--lat-deg", o.lat_deg, "site latitude (default: random from --seed)")->check(CLI::Range(-80.0, 80.0));
   app.add_option("--lon-deg", o.lon_deg, "site longitude (default: random from --seed)")->check(CLI::Range(-180.0, 180.0));
   app.add_option("--heading-deg", o.heading_deg, "azimuth of the inclinometer x axis (default: random)");
@@ -160,6 +167,11 @@ int run_hil(int argc, char** argv) {
                  "send a SET_CALIBRATION with a flipped bit at this time, then GET_SETTINGS");
   app.get_formatter()->column_width(36);
   CLI11_PARSE(app, argc, argv);
+  FixPlot plot(o.plot_path);
+  if (std::string why; plot.wanted() && !plot.check(why)) {
+    std::fprintf(stderr, "dss hil: %s\n", why.c_str());
+    return 1;
+  }
 
   // The scene.
   std::mt19937_64 rng(o.seed);
@@ -262,8 +274,9 @@ int run_hil(int argc, char** argv) {
     stop_child(child);
     return 1;
   }
-  int fixes = 0, valid = 0, within = 0;
-  double sum_sq = 0.0;
+  const Truth truth{o.lat_deg, o.lon_deg, 0.0};
+  LiveOutput out(stdout, "dss hil", {.json = o.json, .quiet_status = o.quiet_status});
+  FixSummary summary;
   // Settings read-backs wanted and seen: one after the configuration, one after the corrupted
   // command; asked again every second while the reply is lost on a faulty link.
   int settings_wanted = 0, settings_seen = 0;
@@ -271,30 +284,16 @@ int run_hil(int argc, char** argv) {
       [&](const nlohmann::ordered_json& line) {
         nlohmann::ordered_json j = line;
         if (j["type"] == "fix") {
-          ++fixes;
-          if (j["valid"] == true) {
-            const double e = great_circle_rad(j["lat_deg"].get<double>() * kRadPerDeg,
-                                              j["lon_deg"].get<double>() * kRadPerDeg, lat_rad, lon_rad) *
-                             mean_radius_m(kWgs84, lat_rad);
-            const double sigma = j["sigma_geo_m"].get<double>();
-            j["error_m"] = e;
-            j["within_3_sigma"] = e <= 3.0 * sigma;
-            ++valid;
-            if (e <= 3.0 * sigma) ++within;
-            sum_sq += e * e;
-          }
-        } else if (j["type"] == "status" && o.quiet_status) {
-          return;
+          add_error_against_truth(j, truth);
+          summary.add(j);
+          if (plot.wanted()) plot.add(j);
         } else if (j["type"] == "settings") {
           ++settings_seen;
         }
-        std::fputs(j.dump().c_str(), stdout);
-        std::fputc('\n', stdout);
-        std::fflush(stdout);
+        out.emit(j);
       },
       [&](std::uint64_t offset, const std::string& what) {
-        std::fprintf(stderr, "dss hil: fix link, byte %llu: %s\n",
-                     static_cast<unsigned long long>(offset), what.c_str());
+        out.error("fix link, byte " + std::to_string(offset) + ": " + what);
       });
 
   CommandSender commands(link);
@@ -307,17 +306,17 @@ int run_hil(int argc, char** argv) {
   std::mt19937_64 link_rng(o.seed * 3 + 3);
   std::uniform_real_distribution<double> link_u(0.0, 1.0);
   int rc = 0;
-  while (fixes < o.frames) {
+  while (summary.fixes() < o.frames) {
     const std::uint64_t now = clock.now_us();
     const double t_s = static_cast<double>(now - t_start) * 1e-6;
     if (t_s > timeout_s) {
-      std::fprintf(stderr, "dss hil: timeout after %.0f s with %d of %d fixes\n", t_s, fixes, o.frames);
+      std::fprintf(stderr, "dss hil: timeout after %.0f s with %d of %d fixes\n", t_s, summary.fixes(), o.frames);
       rc = 1;
       break;
     }
     int st = 0;
     if (::waitpid(child, &st, WNOHANG) == child) {
-      std::fprintf(stderr, "dss hil: the firmware exited (status %d) after %d fixes\n", st, fixes);
+      std::fprintf(stderr, "dss hil: the firmware exited (status %d) after %d fixes\n", st, summary.fixes());
       rc = 1;
       break;
     }
@@ -381,6 +380,7 @@ int run_hil(int argc, char** argv) {
   stop_child(child);
   decoder.finish();  // a frame cut by the stop is reported, not dropped unseen
   if (raw) std::fclose(raw);
+  out.finish(summary);
   if (!tmpdir.empty()) {
     std::remove(o.storage.c_str());
     ::rmdir(tmpdir.c_str());
@@ -388,10 +388,14 @@ int run_hil(int argc, char** argv) {
   std::fprintf(stderr,
                "dss hil: %d fixes, %d valid, %d within 3 sigma; RMS error %.1f m; %llu bad frames on the "
                "fix link; tracker faults: %u dropped, %u flipped; inclinometer: %u dropped, %u flipped\n",
-               fixes, valid, within, valid ? std::sqrt(sum_sq / valid) : 0.0,
+               summary.fixes(), summary.valid(), summary.within_3_sigma(), summary.rms_error_m(),
                static_cast<unsigned long long>(decoder.bad_frames()), tracker_run.faults().bytes_dropped,
                tracker_run.faults().bytes_flipped, incl_run.faults().bytes_dropped,
                incl_run.faults().bytes_flipped);
+  if (std::string why; plot.wanted() && !plot.write(truth, summary.text(), why)) {
+    std::fprintf(stderr, "dss hil: %s\n", why.c_str());
+    return 1;
+  }
   return rc;
 }
 

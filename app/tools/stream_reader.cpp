@@ -1,0 +1,56 @@
+#include "tools/stream_reader.hpp"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+
+namespace dss::tools {
+
+namespace {
+
+volatile std::sig_atomic_t g_interrupted = 0;
+
+void on_interrupt(int) { g_interrupted = 1; }
+
+// SIGINT and SIGTERM end the following; without SA_RESTART they also wake a blocked read().
+void catch_interrupts() {
+  struct sigaction sa {};
+  sa.sa_handler = on_interrupt;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;
+  ::sigaction(SIGINT, &sa, nullptr);
+  ::sigaction(SIGTERM, &sa, nullptr);
+}
+
+constexpr useconds_t kFollowPollUs = 100'000;  // how often the end of a followed stream is read again
+
+}  // namespace
+
+StreamEnd read_stream(int fd, bool follow, const std::function<void(const std::uint8_t*, std::size_t)>& on_bytes,
+                      std::string& error) {
+  if (follow) {
+    g_interrupted = 0;
+    catch_interrupts();
+  }
+  std::uint8_t buf[4096];
+  for (;;) {
+    if (follow && g_interrupted) return StreamEnd::kInterrupted;
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n > 0) {
+      on_bytes(buf, static_cast<std::size_t>(n));
+    } else if (n == 0) {
+      if (!follow) return StreamEnd::kEndOfStream;
+      ::usleep(kFollowPollUs);  // interrupted sleeps end early; the flag is checked above
+    } else if (errno != EINTR && errno != EAGAIN) {
+      error = std::strerror(errno);
+      return StreamEnd::kError;
+    } else if (errno == EAGAIN) {
+      ::usleep(kFollowPollUs);
+    }
+  }
+}
+
+}  // namespace dss::tools
