@@ -172,7 +172,7 @@ std::string event_text(const nlohmann::ordered_json& line) {
                          (*n)["sigma_incl_arcsec"].get<double>());
     const auto b = line.find("batch");
     if (b != line.end() && b->is_object() && has_number(*b, "frames_per_fix"))
-      t += ", " + count(*b, "frames_per_fix") + " frames per fix";
+      t += ", " + count(*b, "frames_per_fix") + ((*b)["frames_per_fix"] == 1 ? " frame" : " frames") + " per fix";
     return t;
   }
   return "";

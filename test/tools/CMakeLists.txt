@@ -1,0 +1,23 @@
+# What dss hil and dss decode show: the table renderer (unit tests), the terminal and pipe
+# behaviour of the tools, and the plot script.
+add_executable(dss_tools_tests test_fix_table.cpp)
+target_link_libraries(dss_tools_tests PRIVATE dss_tools_live GTest::gtest_main dss_warnings)
+gtest_discover_tests(dss_tools_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+set(DSS_TEST_PYTHON /usr/bin/python3)
+if(EXISTS ${DSS_TEST_PYTHON} AND TARGET dss AND TARGET dss-firmware-host)
+  # The host build of the firmware in the loop: real-time links, so alone.
+  add_test(NAME tools.live_table_hil
+    COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/live_output_test.py $<TARGET_FILE:dss> hil)
+  add_test(NAME tools.decode_follow
+    COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/live_output_test.py $<TARGET_FILE:dss> follow)
+  set_tests_properties(tools.live_table_hil tools.decode_follow PROPERTIES
+    TIMEOUT 300 LABELS "hil" PASS_REGULAR_EXPRESSION "live output [a-z]+: passed" RUN_SERIAL TRUE)
+endif()
+if(EXISTS ${DSS_TEST_PYTHON})
+  # The fixture is the first lines of `dss hil --host --frames 30 --seed 3 --truth hil_truth.json`.
+  add_test(NAME tools.plot_fixes
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/plot_fixes_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/plot)
+  set_tests_properties(tools.plot_fixes PROPERTIES TIMEOUT 120 LABELS "tools"
+    PASS_REGULAR_EXPRESSION "plot-fixes: passed")
+endif()
