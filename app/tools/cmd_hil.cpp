@@ -377,6 +377,7 @@ int run_hil(int argc, char** argv) {
     commands.flush();
     ::usleep(200);
   }
+  out.freeze();  // QEMU says it was stopped
   stop_child(child);
   decoder.finish();  // a frame cut by the stop is reported, not dropped unseen
   if (raw) std::fclose(raw);

@@ -226,6 +226,12 @@ void LiveTable::note(const std::string& message) {
   std::fflush(out_);
 }
 
+void LiveTable::freeze() {
+  clear_status();
+  std::fflush(out_);
+  frozen_ = true;
+}
+
 void LiveTable::finish(const FixSummary& summary) {
   clear_status();
   if (style_.ansi && style_.status_line && !status_.empty())
@@ -252,7 +258,7 @@ void LiveTable::clear_status() {
 }
 
 void LiveTable::draw_status() {
-  if (!style_.ansi || !style_.status_line || status_.empty()) return;
+  if (!style_.ansi || !style_.status_line || status_.empty() || frozen_) return;
   std::string s = "status: " + status_;
   // Wider than the terminal, the line would wrap and "\r" could no longer erase it.
   if (style_.width > 1 && s.size() >= static_cast<std::size_t>(style_.width))

@@ -63,6 +63,9 @@ class LiveTable {
   void add(const nlohmann::ordered_json& line);
   // A message for stderr, written without breaking the status line.
   void note(const std::string& message);
+  // Erases the status line and draws it no more: what others write to the terminal from here on
+  // (a child process stopping) does not land inside it.
+  void freeze();
   // Clears the status line and prints the summary.
   void finish(const FixSummary& summary);
 
@@ -75,7 +78,7 @@ class LiveTable {
   SensorStates health_;
   std::string status_;          // the status line drawn below the table (ANSI)
   std::string last_states_;     // health as last printed without ANSI
-  bool header_done_ = false, status_drawn_ = false;
+  bool header_done_ = false, status_drawn_ = false, frozen_ = false;
   int rows_ = 0;
 };
 

@@ -24,6 +24,10 @@ class LiveOutput {
   void emit(const nlohmann::ordered_json& line);
   // A message on stderr, "<tool>: <message>", that leaves the table's status line intact.
   void error(const std::string& message);
+  // The table's status line erased and no longer drawn (before the firmware is stopped).
+  void freeze() {
+    if (table_) table_->freeze();
+  }
   // The table's summary (nothing in JSON mode: the tools print their own on stderr).
   void finish(const FixSummary& summary);
 

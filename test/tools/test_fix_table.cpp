@@ -252,3 +252,24 @@ TEST(FixTable, TruthFileIsCheckedWhenRead) {
   EXPECT_FALSE(read_truth_file(path + ".missing", error));
   EXPECT_NE(error.find("cannot read"), std::string::npos);
 }
+
+TEST(FixTable, FrozenStatusLineIsNotRedrawn) {
+  char* buf = nullptr;
+  std::size_t size = 0;
+  std::FILE* out = open_memstream(&buf, &size);
+  LiveTable table(out, {.ansi = true});
+  table.add(status("ok", "ok"));
+  table.freeze();
+  std::fflush(out);
+  const std::size_t frozen_at = size;
+  table.add(status("stale", "ok"));
+  table.note("a message");
+  std::fflush(out);
+  EXPECT_EQ(size, frozen_at);  // nothing drawn after the freeze
+  table.finish({});
+  std::fclose(out);
+  const std::string s(buf, size);
+  std::free(buf);
+  EXPECT_EQ(s.substr(frozen_at), "status: up 12.3 s | tracker stale, incl ok | fixes 12 sent, 1 invalid, 2 stale, "
+                                 "0 held | link 3 bad, 0 dropped | loop max 812 us\n\033[1m0 fixes, 0 valid\033[0m\n");
+}
