@@ -61,6 +61,10 @@ int run_decode(int argc, char** argv) {
       return 1;
     }
   }
+  if (std::string why; fd != STDIN_FILENO && !make_raw_if_tty(fd, why)) {
+    std::fprintf(stderr, "dss decode: cannot set %s raw: %s\n", input.c_str(), why.c_str());
+    return 1;
+  }
   LiveOutput out(stdout, "dss decode", {.json = json, .fixes_only = fixes_only});
   FixSummary summary;
   host::FrameStreamDecoder decoder(

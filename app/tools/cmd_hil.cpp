@@ -128,7 +128,8 @@ class CommandSender {
 
 int run_hil(int argc, char** argv) {
   CLI::App app{"Firmware in the loop: the firmware (QEMU or --host) with emulated sensors over a "
-               "simulated site; prints its fix and status lines live, with the error of each fix."};
+               "simulated site; prints its fix and status lines live, with the error of each fix (a table on "
+               "a terminal, JSON lines otherwise)."};
   app.name("dss hil");
   HilOptions o;
   app.add_flag("--host", o.host, "run the host build (dss-firmware-host) instead of QEMU");
@@ -141,7 +142,7 @@ int run_hil(int argc, char** argv) {
   app.add_option("--storage", o.storage, "settings file of the firmware (default: a fresh temporary file)");
   app.add_option("--chunk-delay-us", o.chunk_delay_us, "emulated flash programming time per 32 bytes");
   app.add_option("--pool", o.pool, "frames pooled per fix (SET_BATCH)")->check(CLI::Range(1, 16));
-  app.add_flag("--quiet-status", o.quiet_status, "do not print status lines");
+  app.add_flag("--quiet-status", o.quiet_status, "do not print status lines (the table: no status line)");
   app.add_flag("--json", o.json, "JSON lines even on a terminal (default there: the live table)");
   app.add_option("--plot", o.plot_path, "draw the fixes, the truth and their 3-sigma ellipses into this PNG at the end");
   app.add_option("--lat-deg", o.lat_deg, "site latitude (default: random from --seed)")->check(CLI::Range(-80.0, 80.0));

@@ -1,6 +1,7 @@
 #include "tools/stream_reader.hpp"
 
 #include <signal.h>
+#include <termios.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -28,6 +29,26 @@ void catch_interrupts() {
 constexpr useconds_t kFollowPollUs = 100'000;  // how often the end of a followed stream is read again
 
 }  // namespace
+
+bool make_raw_if_tty(int fd, std::string& error) {
+  if (!::isatty(fd)) return true;
+  termios t{};
+  if (::tcgetattr(fd, &t) != 0) {
+    error = std::strerror(errno);
+    return false;
+  }
+  const speed_t in = cfgetispeed(&t), out = cfgetospeed(&t);
+  cfmakeraw(&t);
+  cfsetispeed(&t, in);
+  cfsetospeed(&t, out);
+  t.c_cc[VMIN] = 1;
+  t.c_cc[VTIME] = 0;
+  if (::tcsetattr(fd, TCSANOW, &t) != 0) {
+    error = std::strerror(errno);
+    return false;
+  }
+  return true;
+}
 
 StreamEnd read_stream(int fd, bool follow, const std::function<void(const std::uint8_t*, std::size_t)>& on_bytes,
                       std::string& error) {

@@ -9,6 +9,10 @@
 
 namespace dss::tools {
 
+// A serial port read as it is set would have its bytes changed (line editing, CR to NL): set it
+// raw, its baud rate kept (stty sets that). Other streams are left alone. False with `error` on failure.
+bool make_raw_if_tty(int fd, std::string& error);
+
 enum class StreamEnd { kEndOfStream, kInterrupted, kError };
 
 StreamEnd read_stream(int fd, bool follow, const std::function<void(const std::uint8_t*, std::size_t)>& on_bytes,

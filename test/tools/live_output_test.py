@@ -18,6 +18,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import termios
 import time
 
 ROW = re.compile(r"^\s*(\d+)\s+\d\d:\d\d:\d\d\.\d{3}\s+(-|-?\d+\.\d{6})\s+(-|-?\d+\.\d{6})\s")
@@ -168,6 +169,27 @@ def follow(dss):
     lines = [json.loads(l) for l in out.splitlines()]
     check(d.returncode == 0 and len(lines) == n_fixes and all(l["type"] == "fix" for l in lines),
           f"decode -f on a FIFO through a pipe: {len(lines)} JSON fix lines")
+
+    # A serial port (here a pseudo-terminal) is set raw, so CR and NUL bytes reach the decoder.
+    master, slave = pty.openpty()
+    d = subprocess.Popen([dss, "decode", "-f", os.ttyname(slave), "--fixes-only"], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    end = time.time() + 10
+    while termios.tcgetattr(slave)[3] & termios.ICANON and time.time() < end:
+        time.sleep(0.05)
+    check(not termios.tcgetattr(slave)[3] & termios.ICANON, "decode -f sets a serial port raw")
+    check(b"\r" in raw, "the stream holds CR bytes a cooked tty would change")
+    for i in range(0, len(raw), 4096):
+        os.write(master, raw[i:i + 4096])
+        time.sleep(0.02)
+    time.sleep(1.0)
+    d.send_signal(signal.SIGINT)
+    out, err = d.communicate(timeout=30)
+    os.close(master)
+    os.close(slave)
+    lines = [json.loads(l) for l in out.splitlines()]
+    check(d.returncode == 0 and len(lines) == n_fixes and " 0 bad frames" in err,
+          f"decode -f on a serial port: {len(lines)} fix lines, no bad frame")
 
 
 if __name__ == "__main__":
