@@ -1,7 +1,8 @@
 
 # What `dss hil` and `dss decode` print live (table or JSON lines), the truth, the plot, the
 # followed stream: a library so the table renderer is unit-tested (test/tools).
-add_library(dss_tools_live STATIC fix_table.cpp fix_truth.cpp fix_plot.cpp live_output.cpp stream_reader.cpp)
+add_library(dss_tools_live STATIC fix_table.cpp fix_truth.cpp fix_plot.cpp interrupt.cpp live_output.cpp
+  stream_reader.cpp)
 target_include_directories(dss_tools_live PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(dss_tools_live PUBLIC dss_host PRIVATE dss_warnings)
 target_compile_definitions(dss_tools_live PRIVATE

@@ -35,6 +35,7 @@
 #include "protocol/frame.hpp"
 #include "tools/fix_plot.hpp"
 #include "tools/fix_truth.hpp"
+#include "tools/interrupt.hpp"
 #include "tools/live_output.hpp"
 #include "tools/subcommands.hpp"
 
@@ -260,6 +261,9 @@ int run_hil(int argc, char** argv) {
            "-append", "storage=" + o.storage + " chunk_delay_us=" + std::to_string(o.chunk_delay_us)};
   }
   std::signal(SIGPIPE, SIG_IGN);
+  // Ctrl-C ends the run with its summary and plot (the firmware, in the same process group,
+  // is stopped by it too).
+  catch_interrupts();
   const pid_t child = spawn(cmd);
   if (child <= 0) {
     std::fprintf(stderr, "dss hil: cannot start %s\n", cmd[0].c_str());
@@ -308,16 +312,23 @@ int run_hil(int argc, char** argv) {
   std::uniform_real_distribution<double> link_u(0.0, 1.0);
   int rc = 0;
   while (summary.fixes() < o.frames) {
+    if (interrupted()) {
+      out.error("interrupted after " + std::to_string(summary.fixes()) + " of " + std::to_string(o.frames) + " fixes");
+      rc = 130;  // the shell's status for a run ended by SIGINT
+      break;
+    }
     const std::uint64_t now = clock.now_us();
     const double t_s = static_cast<double>(now - t_start) * 1e-6;
     if (t_s > timeout_s) {
-      std::fprintf(stderr, "dss hil: timeout after %.0f s with %d of %d fixes\n", t_s, summary.fixes(), o.frames);
+      out.error("timeout after " + std::to_string(static_cast<long>(t_s)) + " s with " +
+                std::to_string(summary.fixes()) + " of " + std::to_string(o.frames) + " fixes");
       rc = 1;
       break;
     }
     int st = 0;
     if (::waitpid(child, &st, WNOHANG) == child) {
-      std::fprintf(stderr, "dss hil: the firmware exited (status %d) after %d fixes\n", st, summary.fixes());
+      out.error("the firmware exited (status " + std::to_string(st) + ") after " +
+                std::to_string(summary.fixes()) + " fixes");
       rc = 1;
       break;
     }

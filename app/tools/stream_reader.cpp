@@ -1,30 +1,16 @@
 #include "tools/stream_reader.hpp"
 
-#include <signal.h>
 #include <termios.h>
 #include <unistd.h>
 
 #include <cerrno>
-#include <csignal>
 #include <cstring>
+
+#include "tools/interrupt.hpp"
 
 namespace dss::tools {
 
 namespace {
-
-volatile std::sig_atomic_t g_interrupted = 0;
-
-void on_interrupt(int) { g_interrupted = 1; }
-
-// SIGINT and SIGTERM end the following; without SA_RESTART they also wake a blocked read().
-void catch_interrupts() {
-  struct sigaction sa {};
-  sa.sa_handler = on_interrupt;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = 0;
-  ::sigaction(SIGINT, &sa, nullptr);
-  ::sigaction(SIGTERM, &sa, nullptr);
-}
 
 constexpr useconds_t kFollowPollUs = 100'000;  // how often the end of a followed stream is read again
 
@@ -52,13 +38,10 @@ bool make_raw_if_tty(int fd, std::string& error) {
 
 StreamEnd read_stream(int fd, bool follow, const std::function<void(const std::uint8_t*, std::size_t)>& on_bytes,
                       std::string& error) {
-  if (follow) {
-    g_interrupted = 0;
-    catch_interrupts();
-  }
+  if (follow) catch_interrupts();
   std::uint8_t buf[4096];
   for (;;) {
-    if (follow && g_interrupted) return StreamEnd::kInterrupted;
+    if (follow && interrupted()) return StreamEnd::kInterrupted;
     const ssize_t n = ::read(fd, buf, sizeof buf);
     if (n > 0) {
       on_bytes(buf, static_cast<std::size_t>(n));

@@ -38,8 +38,9 @@ class PtyRun:
     def __init__(self, args, term):
         self.master, slave = pty.openpty()
         env = dict(os.environ, TERM=term)
+        # A process group of its own, as a shell's foreground job: Ctrl-C goes to the whole group.
         self.p = subprocess.Popen(args, stdin=subprocess.DEVNULL, stdout=slave, stderr=subprocess.PIPE,
-                                  env=env)
+                                  env=env, start_new_session=True)
         os.close(slave)
         self.out = b""
 
@@ -92,6 +93,16 @@ def hil(dss):
                     plain) is not None, "the summary")
     check("{" not in plain, "no JSON on the terminal")
     check("bad frames on the fix link" in err, "the run's summary on stderr as before")
+
+    run = PtyRun([dss, "hil", "--host", "--frames", "1000", "--seed", "3"], "xterm")
+    check(run.read_until(lambda t: len(rows_of(t)) >= 3, 60), "a long run under way")
+    os.killpg(run.p.pid, signal.SIGINT)  # Ctrl-C: dss hil and the firmware it started
+    rc, err = run.finish(60)
+    plain = ANSI.sub("", run.text())
+    n = len(rows_of(run.text()))
+    check(rc == 130 and f"interrupted after {n} of 1000 fixes" in err,
+          f"Ctrl-C ends the run (status 130) after {n} fixes, saying so")
+    check(re.search(rf"{n} fixes, \d+ valid; RMS error", plain) is not None, "Ctrl-C: the summary still printed")
 
     run = PtyRun(args, "dumb")
     rc, _ = run.finish(120)
