@@ -15,7 +15,8 @@ if(EXISTS ${DSS_TEST_PYTHON} AND TARGET dss AND TARGET dss-firmware-host)
     TIMEOUT 300 LABELS "hil" PASS_REGULAR_EXPRESSION "live output [a-z]+: passed" RUN_SERIAL TRUE)
 endif()
 if(EXISTS ${DSS_TEST_PYTHON})
-  # The fixture is the first lines of `dss hil --host --frames 30 --seed 3 --truth hil_truth.json`.
+  # The fixture: the first 3 non-fix lines and the first 8 fix lines printed by
+  # `dss hil --host --frames 30 --seed 3 --truth hil_truth.json`.
   add_test(NAME tools.plot_fixes
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/plot_fixes_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/plot)
   set_tests_properties(tools.plot_fixes PROPERTIES TIMEOUT 120 LABELS "tools"

@@ -132,7 +132,11 @@ def split_at_frame(raw, fraction):
 
 
 def follow(dss):
-    tmp = tempfile.mkdtemp(prefix="dss-follow-")
+    with tempfile.TemporaryDirectory(prefix="dss-follow-") as tmp:
+        follow_in(dss, tmp)
+
+
+def follow_in(dss, tmp):
     raw_path, truth = os.path.join(tmp, "raw.bin"), os.path.join(tmp, "truth.json")
     p = subprocess.run([dss, "hil", "--host", "--frames", "10", "--seed", "4", "--raw", raw_path,
                         "--truth", truth, "--quiet-status"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
@@ -150,7 +154,8 @@ def follow(dss):
     grow = os.path.join(tmp, "grow.bin")
     with open(grow, "wb") as f:
         f.write(first)
-    run = PtyRun([dss, "decode", "-f", grow, "--truth", truth], "xterm")
+    png = os.path.join(tmp, "follow.png")
+    run = PtyRun([dss, "decode", "-f", grow, "--truth", truth, "--plot", png], "xterm")
     check(run.read_until(lambda t: len(rows_of(t)) == n_first, 30), f"decode -f: {n_first} rows from what is there")
     with open(grow, "ab") as f:
         f.write(rest)
@@ -164,6 +169,8 @@ def follow(dss):
     check(re.search(rf"{n_fixes} fixes, \d+ valid; RMS error", plain) is not None,
           "decode -f: the summary, with errors against --truth")
     check(f"dss decode: {n_fixes} fixes" in err, "decode -f: the decode summary on stderr")
+    check(os.path.getsize(png) > 0 and open(png, "rb").read(8) == b"\x89PNG\r\n\x1a\n" and f"drawn to {png}" in err,
+          "decode -f --plot: the PNG written at the end, and where it went")
 
     fifo = os.path.join(tmp, "link.fifo")
     os.mkfifo(fifo)
