@@ -53,7 +53,8 @@ bool FixPlot::write(const std::optional<Truth>& truth, const std::string& title,
     return false;
   }
   const std::string dir = tmpl, fixes_path = dir + "/fixes.jsonl", truth_path = dir + "/truth.json";
-  std::vector<std::string> cmd = {kPlotPython, plot_fixes_script(), fixes_path, "-o", png_path_, "--title", title};
+  std::vector<std::string> cmd = {kPlotPython, plot_fixes_script(), fixes_path, "-o",
+                                  png_path_,   "--title",           title};
   {
     std::ofstream f(fixes_path);
     for (const auto& l : fix_lines_) f << l << '\n';
@@ -68,7 +69,8 @@ bool FixPlot::write(const std::optional<Truth>& truth, const std::string& title,
   std::remove(truth_path.c_str());
   ::rmdir(dir.c_str());
   if (rc != 0) {
-    error = "scripts/plot-fixes failed (exit status " + std::to_string(rc) + "); no plot written to " + png_path_;
+    error =
+        "scripts/plot-fixes failed (exit status " + std::to_string(rc) + "); no plot written to " + png_path_;
     return false;
   }
   return true;

@@ -74,29 +74,28 @@ void FixSummary::add(const nlohmann::ordered_json& fix) {
   if (sigma > 0.0) worst_ratio_ = std::max(worst_ratio_, e / sigma);
 }
 
-double FixSummary::rms_error_m() const {
-  return with_error_ > 0 ? std::sqrt(sum_sq_m2_ / with_error_) : 0.0;
-}
+double FixSummary::rms_error_m() const { return with_error_ > 0 ? std::sqrt(sum_sq_m2_ / with_error_) : 0.0; }
 
 std::string FixSummary::text() const {
   std::string s = printf_string("%d fixes, %d valid", fixes_, valid_);
   if (with_error_ == 0) return s + (valid_ > 0 ? "; no truth to measure the error against" : "");
   return s + printf_string("; RMS error %.1f m; worst %.2f sigma; %d of %d within 3 sigma (%.0f %%)",
-                           rms_error_m(), worst_ratio_, within_, with_error_,
-                           100.0 * within_ / with_error_);
+                           rms_error_m(), worst_ratio_, within_, with_error_, 100.0 * within_ / with_error_);
 }
 
 std::string table_header() {
-  return printf_string(kRowFormat, "#", "time UTC", "lat deg", "lon deg", "sigma m", "error m",
-                       "err/sig", "3sig", "stars", "tracker", "incl", "flags");
+  return printf_string(kRowFormat, "#", "time UTC", "lat deg", "lon deg", "sigma m", "error m", "err/sig",
+                       "3sig", "stars", "tracker", "incl", "flags");
 }
 
 std::string fix_flags_text(const nlohmann::ordered_json& fix) {
   static constexpr struct {
     const char* key;
     const char* name;
-  } kFlags[] = {{"outliers_rejected", "outliers"}, {"default_calibration", "default-cal"},
-                {"ill_conditioned", "ill-cond"},   {"stale", "stale"},
+  } kFlags[] = {{"outliers_rejected", "outliers"},
+                {"default_calibration", "default-cal"},
+                {"ill_conditioned", "ill-cond"},
+                {"stale", "stale"},
                 {"moving", "moving"}};
   std::string s;
   for (const auto& f : kFlags) {
@@ -124,14 +123,12 @@ std::string table_row(int number, const nlohmann::ordered_json& fix, const Senso
   const std::string in3 = !valid || within == fix.end() ? "-" : within->get<bool>() ? "yes" : "NO";
   const auto none = nlohmann::ordered_json::object();
   const auto& v = valid ? fix : none;  // an invalid fix's position fields mean nothing
-  return printf_string(kRowFormat, std::to_string(number).c_str(), time_of_day(fix).c_str(),
-                       number_or_dash(v, "lat_deg", "%.6f").c_str(),
-                       number_or_dash(v, "lon_deg", "%.6f").c_str(),
-                       number_or_dash(v, "sigma_geo_m", "%.1f").c_str(),
-                       number_or_dash(v, "error_m", "%.1f").c_str(), ratio.c_str(), in3.c_str(),
-                       has_number(fix, "n_stars") ? count(fix, "n_stars").c_str() : "-",
-                       health.tracker.c_str(), health.inclinometer.c_str(),
-                       fix_flags_text(fix).c_str());
+  return printf_string(
+      kRowFormat, std::to_string(number).c_str(), time_of_day(fix).c_str(),
+      number_or_dash(v, "lat_deg", "%.6f").c_str(), number_or_dash(v, "lon_deg", "%.6f").c_str(),
+      number_or_dash(v, "sigma_geo_m", "%.1f").c_str(), number_or_dash(v, "error_m", "%.1f").c_str(),
+      ratio.c_str(), in3.c_str(), has_number(fix, "n_stars") ? count(fix, "n_stars").c_str() : "-",
+      health.tracker.c_str(), health.inclinometer.c_str(), fix_flags_text(fix).c_str());
 }
 
 std::string status_text(const nlohmann::ordered_json& s) {
@@ -148,7 +145,8 @@ std::string status_text(const nlohmann::ordered_json& s) {
   const auto e = s.find("last_error");
   if (e != s.end() && e->is_object() && e->value("source", "none") != "none") {
     t += " | last error " + e->value("source", "?") + " " + count(*e, "code") +
-         printf_string(" at %.1f s", has_number(*e, "uptime_ms") ? (*e)["uptime_ms"].get<double>() * 1e-3 : 0.0);
+         printf_string(" at %.1f s",
+                       has_number(*e, "uptime_ms") ? (*e)["uptime_ms"].get<double>() * 1e-3 : 0.0);
   }
   return t;
 }
@@ -156,15 +154,16 @@ std::string status_text(const nlohmann::ordered_json& s) {
 std::string event_text(const nlohmann::ordered_json& line) {
   const std::string type = line.value("type", "");
   if (type == "nak") {
-    std::string t = printf_string("NAK of command 0x%02llX (seq %s): %s",
-                                  has_number(line, "command") ? line["command"].get<unsigned long long>() : 0ull,
-                                  count(line, "command_seq").c_str(), line.value("reason", "?").c_str());
+    std::string t =
+        printf_string("NAK of command 0x%02llX (seq %s): %s",
+                      has_number(line, "command") ? line["command"].get<unsigned long long>() : 0ull,
+                      count(line, "command_seq").c_str(), line.value("reason", "?").c_str());
     if (has_number(line, "field")) t += ", field " + count(line, "field");
     return t;
   }
   if (type == "settings") {
-    std::string t = std::string("settings read back: calibration ") +
-                    (flag(line, "calibration_set") ? "set" : "default");
+    std::string t =
+        std::string("settings read back: calibration ") + (flag(line, "calibration_set") ? "set" : "default");
     const auto n = line.find("noise");
     if (n != line.end() && n->is_object() && has_number(*n, "sigma_star_arcsec") &&
         has_number(*n, "sigma_incl_arcsec"))
@@ -172,7 +171,8 @@ std::string event_text(const nlohmann::ordered_json& line) {
                          (*n)["sigma_incl_arcsec"].get<double>());
     const auto b = line.find("batch");
     if (b != line.end() && b->is_object() && has_number(*b, "frames_per_fix"))
-      t += ", " + count(*b, "frames_per_fix") + ((*b)["frames_per_fix"] == 1 ? " frame" : " frames") + " per fix";
+      t += ", " + count(*b, "frames_per_fix") + ((*b)["frames_per_fix"] == 1 ? " frame" : " frames") +
+           " per fix";
     return t;
   }
   return "";
@@ -195,7 +195,9 @@ void LiveTable::add(const nlohmann::ordered_json& line) {
   }
   const std::string type = line.value("type", "");
   if (type == "fix") {
-    const char* colour = !flag(line, "valid") ? "33" : line.contains("within_3_sigma") && !flag(line, "within_3_sigma") ? "31" : nullptr;
+    const char* colour = !flag(line, "valid")                                               ? "33"
+                         : line.contains("within_3_sigma") && !flag(line, "within_3_sigma") ? "31"
+                                                                                            : nullptr;
     print_line(table_row(++rows_, line, health_), colour);
   } else if (type == "status") {
     health_.tracker = state_of(line, "tracker");

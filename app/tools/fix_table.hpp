@@ -48,9 +48,9 @@ std::string status_text(const nlohmann::ordered_json& status);
 std::string event_text(const nlohmann::ordered_json& line);
 
 struct TableStyle {
-  bool ansi = false;          // cursor control and colour (a terminal that is not TERM=dumb)
-  bool status_line = true;    // show STATUS lines (in place, or on change without ANSI)
-  int width = 0;              // terminal columns for the status line (0: no limit)
+  bool ansi = false;        // cursor control and colour (a terminal that is not TERM=dumb)
+  bool status_line = true;  // show STATUS lines (in place, or on change without ANSI)
+  int width = 0;            // terminal columns for the status line (0: no limit)
 };
 
 // The style for a stream: ANSI when it is a terminal and TERM is set and not "dumb".
@@ -76,8 +76,8 @@ class LiveTable {
   std::FILE* out_;
   TableStyle style_;
   SensorStates health_;
-  std::string status_;          // the status line drawn below the table (ANSI)
-  std::string last_states_;     // health as last printed without ANSI
+  std::string status_;       // the status line drawn below the table (ANSI)
+  std::string last_states_;  // health as last printed without ANSI
   bool header_done_ = false, status_drawn_ = false, frozen_ = false;
   int rows_ = 0;
 };

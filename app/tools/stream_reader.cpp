@@ -36,7 +36,8 @@ bool make_raw_if_tty(int fd, std::string& error) {
   return true;
 }
 
-StreamEnd read_stream(int fd, bool follow, const std::function<void(const std::uint8_t*, std::size_t)>& on_bytes,
+StreamEnd read_stream(int fd, bool follow,
+                      const std::function<void(const std::uint8_t*, std::size_t)>& on_bytes,
                       std::string& error) {
   if (follow) catch_interrupts();
   std::uint8_t buf[4096];

@@ -15,7 +15,8 @@ bool make_raw_if_tty(int fd, std::string& error);
 
 enum class StreamEnd { kEndOfStream, kInterrupted, kError };
 
-StreamEnd read_stream(int fd, bool follow, const std::function<void(const std::uint8_t*, std::size_t)>& on_bytes,
+StreamEnd read_stream(int fd, bool follow,
+                      const std::function<void(const std::uint8_t*, std::size_t)>& on_bytes,
                       std::string& error);
 
 }  // namespace dss::tools

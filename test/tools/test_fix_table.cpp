@@ -188,10 +188,12 @@ TEST(FixTable, NaksAndSettingsGetALineAcksDoNot) {
   EXPECT_EQ(event_text(json{{"type", "ack"}, {"command", 16}}), "");
   EXPECT_EQ(event_text(json{{"type", "nak"}, {"command", 0x13}, {"command_seq", 5}, {"reason", "bad_crc"}}),
             "NAK of command 0x13 (seq 5): bad_crc");
-  const json settings = {{"type", "settings"}, {"calibration_set", true},
+  const json settings = {{"type", "settings"},
+                         {"calibration_set", true},
                          {"noise", {{"sigma_star_arcsec", 7.2}, {"sigma_incl_arcsec", 3.6}}},
                          {"batch", {{"frames_per_fix", 1}}}};
-  EXPECT_EQ(event_text(settings), "settings read back: calibration set, noise 7.20\"/3.60\", 1 frame per fix");
+  EXPECT_EQ(event_text(settings),
+            "settings read back: calibration set, noise 7.20\"/3.60\", 1 frame per fix");
 }
 
 TEST(FixTable, RowsTakeTheHealthOfTheLatestStatus) {
@@ -208,8 +210,8 @@ TEST(FixTable, RowsTakeTheHealthOfTheLatestStatus) {
 }
 
 TEST(FixTable, WithoutAnsiNoEscapesAndStatusOnlyWhenHealthChanges) {
-  const std::vector<json> lines = {status("ok", "ok"), valid_fix(), status("ok", "ok"),
-                                   status("ok", "stale"), valid_fix()};
+  const std::vector<json> lines = {status("ok", "ok"), valid_fix(), status("ok", "ok"), status("ok", "stale"),
+                                   valid_fix()};
   const std::string out = run_table({.ansi = false}, lines, {});
   EXPECT_EQ(out.find('\033'), std::string::npos);
   EXPECT_EQ(out.find('\r'), std::string::npos);
@@ -270,6 +272,7 @@ TEST(FixTable, FrozenStatusLineIsNotRedrawn) {
   std::fclose(out);
   const std::string s(buf, size);
   std::free(buf);
-  EXPECT_EQ(s.substr(frozen_at), "status: up 12.3 s | tracker stale, incl ok | fixes 12 sent, 1 invalid, 2 stale, "
-                                 "0 held | link 3 bad, 0 dropped | loop max 812 us\n\033[1m0 fixes, 0 valid\033[0m\n");
+  EXPECT_EQ(s.substr(frozen_at),
+            "status: up 12.3 s | tracker stale, incl ok | fixes 12 sent, 1 invalid, 2 stale, "
+            "0 held | link 3 bad, 0 dropped | loop max 812 us\n\033[1m0 fixes, 0 valid\033[0m\n");
 }
