@@ -120,7 +120,8 @@ std::string table_row(int number, const nlohmann::ordered_json& fix, const Senso
       with_error ? printf_string("%.2f", fix["error_m"].get<double>() / fix["sigma_geo_m"].get<double>())
                  : "-";
   const auto within = fix.find("within_3_sigma");
-  const std::string in3 = !valid || within == fix.end() ? "-" : within->get<bool>() ? "yes" : "NO";
+  const bool judged = valid && within != fix.end() && within->is_boolean();
+  const std::string in3 = !judged ? "-" : within->get<bool>() ? "yes" : "NO";
   const auto none = nlohmann::ordered_json::object();
   const auto& v = valid ? fix : none;  // an invalid fix's position fields mean nothing
   return printf_string(
