@@ -184,8 +184,6 @@ TableStyle terminal_style(std::FILE* out) {
   const int fd = fileno(out);
   const char* term = std::getenv("TERM");
   s.ansi = isatty(fd) && term && *term && std::strcmp(term, "dumb") != 0;
-  winsize ws{};
-  if (s.ansi && ::ioctl(fd, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0) s.width = ws.ws_col;
   return s;
 }
 
@@ -264,8 +262,10 @@ void LiveTable::draw_status() {
   if (!style_.ansi || !style_.status_line || status_.empty() || frozen_) return;
   std::string s = "status: " + status_;
   // Wider than the terminal, the line would wrap and "\r" could no longer erase it.
-  if (style_.width > 1 && s.size() >= static_cast<std::size_t>(style_.width))
-    s.resize(static_cast<std::size_t>(style_.width - 1));
+  int width = style_.width;
+  winsize ws{};
+  if (width == 0 && ::ioctl(fileno(out_), TIOCGWINSZ, &ws) == 0) width = ws.ws_col;  // follows resizes
+  if (width > 1 && s.size() >= static_cast<std::size_t>(width)) s.resize(static_cast<std::size_t>(width - 1));
   std::fprintf(out_, "\033[7m%s\033[0m", s.c_str());
   status_drawn_ = true;
 }

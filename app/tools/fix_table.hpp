@@ -50,7 +50,7 @@ std::string event_text(const nlohmann::ordered_json& line);
 struct TableStyle {
   bool ansi = false;        // cursor control and colour (a terminal that is not TERM=dumb)
   bool status_line = true;  // show STATUS lines (in place, or on change without ANSI)
-  int width = 0;            // terminal columns for the status line (0: no limit)
+  int width = 0;            // columns for the status line (0: the terminal's, asked at each redraw)
 };
 
 // The style for a stream: ANSI when it is a terminal and TERM is set and not "dumb".

@@ -9,12 +9,14 @@
                                    terminal) and on a FIFO whose writer goes and comes back (JSON
                                    through a pipe): every fix shows up, SIGINT ends it cleanly
 """
+import fcntl
 import json
 import os
 import pty
 import re
 import select
 import signal
+import struct
 import subprocess
 import sys
 import tempfile
@@ -35,8 +37,10 @@ def check(cond, what):
 class PtyRun:
     """A command with its stdout on a pseudo-terminal (stderr on a pipe of its own)."""
 
-    def __init__(self, args, term):
+    def __init__(self, args, term, cols=0):
         self.master, slave = pty.openpty()
+        if cols:
+            fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 50, cols, 0, 0))
         env = dict(os.environ, TERM=term)
         # A process group of its own, as a shell's foreground job: Ctrl-C goes to the whole group.
         self.p = subprocess.Popen(args, stdin=subprocess.DEVNULL, stdout=slave, stderr=subprocess.PIPE,
@@ -77,7 +81,7 @@ def rows_of(text):
 
 def hil(dss):
     args = [dss, "hil", "--host", "--frames", "8", "--seed", "3"]
-    run = PtyRun(args, "xterm")
+    run = PtyRun(args, "xterm", cols=100)
     rc, err = run.finish(120)
     out = run.text()
     sys.stderr.write(err)
@@ -89,6 +93,8 @@ def hil(dss):
     check([int(r.group(1)) for r in rows] == list(range(1, 9)), f"one row per fix, numbered 1..8 ({len(rows)} rows)")
     check(any(r.group(2) != "-" for r in rows), "rows with a position")
     check("\x1b[7mstatus: up " in out and "\r\x1b[K" in out, "the status line, erased and redrawn in place")
+    drawn = re.findall(r"\x1b\[7m(.*?)\x1b\[0m", out)
+    check(drawn and max(len(s) for s in drawn) == 99, "the status line cut to the 100-column terminal")
     check(re.search(r"8 fixes, \d+ valid; RMS error [\d.]+ m; worst [\d.]+ sigma; \d+ of \d+ within 3 sigma",
                     plain) is not None, "the summary")
     check("{" not in plain, "no JSON on the terminal")
