@@ -184,6 +184,8 @@ TableStyle terminal_style(std::FILE* out) {
   const int fd = fileno(out);
   const char* term = std::getenv("TERM");
   s.ansi = isatty(fd) && term && *term && std::strcmp(term, "dumb") != 0;
+  const char* no_colour = std::getenv("NO_COLOR");
+  s.colour = s.ansi && !(no_colour && *no_colour);
   return s;
 }
 
@@ -244,7 +246,7 @@ void LiveTable::finish(const FixSummary& summary) {
 
 void LiveTable::print_line(const std::string& text, const char* colour) {
   clear_status();
-  if (style_.ansi && colour)
+  if (style_.colour && colour)
     std::fprintf(out_, "\033[%sm%s\033[0m\n", colour, text.c_str());
   else
     std::fprintf(out_, "%s\n", text.c_str());

@@ -48,12 +48,14 @@ std::string status_text(const nlohmann::ordered_json& status);
 std::string event_text(const nlohmann::ordered_json& line);
 
 struct TableStyle {
-  bool ansi = false;        // cursor control and colour (a terminal that is not TERM=dumb)
+  bool ansi = false;        // cursor control, bold, reverse (a terminal that is not TERM=dumb)
+  bool colour = false;      // coloured rows (ANSI unless NO_COLOR is set)
   bool status_line = true;  // show STATUS lines (in place, or on change without ANSI)
   int width = 0;            // columns for the status line (0: the terminal's, asked at each redraw)
 };
 
-// The style for a stream: ANSI when it is a terminal and TERM is set and not "dumb".
+// The style for a stream: ANSI when it is a terminal and TERM is set and not "dumb"; colour
+// too unless NO_COLOR is set (no-color.org).
 TableStyle terminal_style(std::FILE* out);
 
 class LiveTable {

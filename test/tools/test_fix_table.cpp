@@ -276,3 +276,15 @@ TEST(FixTable, FrozenStatusLineIsNotRedrawn) {
             "status: up 12.3 s | tracker stale, incl ok | fixes 12 sent, 1 invalid, 2 stale, "
             "0 held | link 3 bad, 0 dropped | loop max 812 us\n\033[1m0 fixes, 0 valid\033[0m\n");
 }
+
+TEST(FixTable, RowsColouredOnlyWithColour) {
+  json far = valid_fix();
+  far["sigma_geo_m"] = 50.0;
+  add_error_against_truth(far, kTruth);
+  const std::vector<json> lines = {invalid_fix(), far};
+  const std::string coloured = run_table({.ansi = true, .colour = true}, lines, {});
+  EXPECT_NE(coloured.find("\033[33m   1  04:12:00.022"), std::string::npos) << coloured;  // invalid: yellow
+  EXPECT_NE(coloured.find("\033[31m   2  04:12:00.526"), std::string::npos) << coloured;  // beyond 3 sigma: red
+  const std::string plain = run_table({.ansi = true, .colour = false}, lines, {});  // NO_COLOR
+  EXPECT_EQ(plain.find("\033[3"), std::string::npos) << plain;
+}
