@@ -1,6 +1,7 @@
 // dss-firmware-host: the firmware's superloop on a Linux host against the POSIX HAL, for bench
 // and rover use with the real sensors (USB-serial or RS-232/485 ttys) or with the emulators.
 //   dss-firmware-host --tracker /dev/ttyUSB0 --inclinometer /dev/ttyUSB1 --link listen:5000
+// and optionally --nmea PORT for the NMEA 0183 output (docs/nmea.md).
 // Port specs: a tty path (opened at the sensor's baud, 8N1), tcp:HOST:PORT (client) or
 // listen:PORT (TCP server on 127.0.0.1; PORT 0 picks a free one, printed on stdout).
 #include <CLI/CLI.hpp>
@@ -86,19 +87,24 @@ int main(int argc, char** argv) {
   CLI::App app{"The DSS firmware's superloop on a Linux host (POSIX HAL)."};
   app.name("dss-firmware-host");
   std::string tracker_spec, incl_spec, link_spec, storage_path = "dss-settings.bin";
+  std::string nmea_spec;
+  std::uint32_t nmea_baud = 9600;
   double duration_s = 0.0;
   app.add_option("--tracker", tracker_spec, "ST-16RT port (tty path, tcp:HOST:PORT, listen:PORT)")->required();
   app.add_option("--inclinometer", incl_spec, "Tuff Tilt port (tty path, tcp:HOST:PORT, listen:PORT)")->required();
   app.add_option("--link", link_spec, "fix/command link port (tty path, tcp:HOST:PORT, listen:PORT)")->required();
+  app.add_option("--nmea", nmea_spec, "NMEA 0183 output port (tty path, tcp:HOST:PORT, listen:PORT)");
+  app.add_option("--nmea-baud", nmea_baud, "baud of an NMEA tty")->check(CLI::Range(1200, 921600));
   app.add_option("--storage", storage_path, "file that keeps the settings (two slots)");
   app.add_option("--duration-s", duration_s, "stop after this many seconds (0: until SIGINT/SIGTERM)")
       ->check(CLI::Range(0.0, 1e9));
   CLI11_PARSE(app, argc, argv);
 
-  OpenedPort tracker, incl, link;
+  OpenedPort tracker, incl, link, nmea;
   if (!open_port(tracker_spec, st16rt::wire::kBaud, "tracker", tracker) ||
       !open_port(incl_spec, tufftilt::wire::kBaud, "inclinometer", incl) ||
-      !open_port(link_spec, 115200, "link", link))
+      !open_port(link_spec, 115200, "link", link) ||
+      (!nmea_spec.empty() && !open_port(nmea_spec, nmea_baud, "nmea", nmea)))
     return 1;
   hal::posix::FileBlockStorage storage;
   if (storage.open(storage_path, 2, 512) != hal::StorageStatus::kOk) {
@@ -111,8 +117,9 @@ int main(int argc, char** argv) {
 
   const hal::posix::PosixClock clock;
   firmware::Superloop<hal::ISerialPort, hal::ISerialPort, hal::ISerialPort, hal::posix::PosixClock,
-                      hal::posix::FileBlockStorage>
+                      hal::posix::FileBlockStorage, hal::ISerialPort>
       loop(*tracker.port, *incl.port, *link.port, clock, storage);
+  if (nmea.port) loop.attach_nmea(*nmea.port);
   loop.start();
   const std::uint64_t t_end =
       duration_s > 0 ? clock.now_us() + static_cast<std::uint64_t>(duration_s * 1e6) : 0;

@@ -1,5 +1,5 @@
 // dss-firmware.elf: the superloop on QEMU's mps2-an500. UART0 = fix/command link, UART1 = ST-16RT,
-// UART2 = Tuff Tilt; TIMER0 = the monotonic clock; settings in a host file through semihosting.
+// UART2 = Tuff Tilt, UART3 = NMEA 0183 output (docs/nmea.md); TIMER0 = the monotonic clock; settings in a host file through semihosting.
 // Runs until the board is reset or powered off (QEMU killed).
 #include <cstdint>
 
@@ -19,6 +19,7 @@ using namespace dss;
 mcu::CmsdkUart g_link(mcu::kUart0Base);
 mcu::CmsdkUart g_tracker_uart(mcu::kUart1Base);
 mcu::CmsdkUart g_incl_uart(mcu::kUart2Base);
+mcu::CmsdkUart g_nmea_uart(mcu::kUart3Base);
 mcu::CmsdkTimerClock g_clock;
 mcu::SemihostingBlockStorage g_storage;
 firmware::BoardOptions g_options;
@@ -39,7 +40,7 @@ firmware::SuperloopConfig loop_config() {
 }
 
 using Loop = firmware::Superloop<mcu::CmsdkUart, mcu::CmsdkUart, mcu::CmsdkUart,
-                                 mcu::CmsdkTimerClock, mcu::SemihostingBlockStorage>;
+                                 mcu::CmsdkTimerClock, mcu::SemihostingBlockStorage, mcu::CmsdkUart>;
 Loop g_loop(g_tracker_uart, g_incl_uart, g_link, g_clock, g_storage, loop_config());
 
 void read_cmdline() {
@@ -59,6 +60,8 @@ int main() {
   g_link.enable();
   g_tracker_uart.enable();
   g_incl_uart.enable();
+  g_nmea_uart.enable(mcu::kMps2PclkHz / 9600u);  // NMEA at 9600 baud
+  g_loop.attach_nmea(g_nmea_uart);
   read_cmdline();
   mcu::SemihostingBlockStorage::Options so;
   so.chunk_delay_us = g_options.chunk_delay_us;

@@ -7,6 +7,8 @@
 //     configured gap), motion check (hold or flag), FixEngine -> FIX frame;
 //   command link: bytes -> frames -> range-checked commands -> stored -> ACK / NAK;
 //   STATUS at 1 Hz; drain the transmit queue; kick the watchdog.
+// With an NMEA port attached and NMEA enabled, every n-th FIX also becomes NMEA sentences
+// (docs/nmea.md) on that port, through a queue of its own: a full queue drops whole sentences.
 // Nothing blocks: every read and write takes what is there, each bounded per step.
 #include <cstdint>
 #include <span>
@@ -23,6 +25,7 @@
 #include "protocol/crc32c.hpp"
 #include "protocol/frame.hpp"
 #include "protocol/messages.hpp"
+#include "protocol/nmea.hpp"
 #include "settings/settings_store.hpp"
 #include "st16rt/st16rt_driver.hpp"
 #include "tufftilt/d801_driver.hpp"
@@ -38,6 +41,7 @@ struct SuperloopConfig {
   std::uint64_t max_usable_gap_us = 2'000'000;  // beyond: the fix is not computed (invalid, stale)
   std::size_t link_rx_bytes_per_step = 128;
   std::size_t link_tx_bytes_per_step = 256;
+  std::size_t nmea_tx_bytes_per_step = 64;
   std::uint32_t (*stack_free_bytes)() = nullptr;  // start-up's painted-stack probe (MCU)
   void (*watchdog_kick)() = nullptr;
 };
@@ -49,10 +53,12 @@ struct SuperloopCounters {
   std::uint32_t commands_ok = 0, commands_nak = 0, link_ignored = 0;
   std::uint32_t link_tx_dropped = 0;
   std::uint32_t status_sent = 0;
+  std::uint32_t nmea_sentences = 0;          // queued on the NMEA port
+  std::uint32_t nmea_sentences_dropped = 0;  // not sent because the NMEA queue was full
 };
 
 template <hal::SerialPort TrackerPort, hal::SerialPort InclPort, hal::SerialPort LinkPort,
-          hal::MonotonicClock Clock, hal::BlockStorage Storage>
+          hal::MonotonicClock Clock, hal::BlockStorage Storage, hal::SerialPort NmeaPort = LinkPort>
 class Superloop {
  public:
   Superloop(TrackerPort& tracker, InclPort& incl, LinkPort& link, const Clock& clock,
@@ -63,6 +69,9 @@ class Superloop {
         tracker_(tracker, config.tracker),
         incl_(incl, config.inclinometer),
         store_(storage) {}
+
+  // The UART for NMEA output (none: no NMEA, whatever the setting says).
+  void attach_nmea(NmeaPort& port) { nmea_port_ = &port; }
 
   // Loads the stored settings (or the defaults) and configures everything from them.
   void start() {
@@ -88,6 +97,7 @@ class Superloop {
       if (next_status_us_ <= now) next_status_us_ = now + cfg_.status_period_us;
     }
     tx_.drain(link_, cfg_.link_tx_bytes_per_step);
+    if (nmea_port_) nmea_tx_.drain(*nmea_port_, cfg_.nmea_tx_bytes_per_step);
     if (cfg_.watchdog_kick) cfg_.watchdog_kick();
     const std::uint64_t took = clock_.now_us() - now;
     if (took > counters_.loop_max_us) counters_.loop_max_us = static_cast<std::uint32_t>(took);
@@ -109,6 +119,7 @@ class Superloop {
     ml.rate_rad_per_s = settings_.limits.motion_rate_deg_s * kRadPerDeg;
     ml.settle_us = static_cast<std::uint64_t>(settings_.limits.settle_ms) * 1000u;
     motion_.set_limits(ml);
+    nmea_fix_count_ = 0;  // a new rate counts from the next fix
     std::uint8_t buf[protocol::kMaxPayload];
     const std::size_t n = protocol::write_settings(settings_, buf, sizeof buf);
     settings_crc_ = protocol::crc32c(buf, n);
@@ -195,12 +206,23 @@ class Superloop {
   }
 
   void send_fix(const protocol::FixMessage& fix) {
+    send_nmea(fix);
     std::uint8_t p[protocol::kFixPayloadSize];
     const std::size_t n = protocol::encode_fix(fix, p, sizeof p);
     if (!send_frame(protocol::kMsgFix, p, n)) return;
     ++counters_.fixes_sent;
     if (!(fix.flags & protocol::kFixValid)) ++counters_.fixes_invalid;
     if (fix.flags & protocol::kFixStale) ++counters_.fixes_stale;
+  }
+
+  void send_nmea(const protocol::FixMessage& fix) {
+    const protocol::NmeaSettings& n = settings_.nmea;
+    if (!nmea_port_ || !n.enabled) return;
+    if (nmea_fix_count_++ % n.every_nth != 0) return;
+    protocol::nmea::for_each_sentence(fix, n, [this](const char* text, std::size_t len) {
+      if (nmea_tx_.push(reinterpret_cast<const std::uint8_t*>(text), len)) ++counters_.nmea_sentences;
+      else ++counters_.nmea_sentences_dropped;
+    });
   }
 
   bool send_frame(std::uint8_t id, const std::uint8_t* payload, std::size_t n) {
@@ -367,6 +389,9 @@ class Superloop {
   MotionDetector motion_;
   protocol::FrameReceiver rx_;
   TxQueue<2048> tx_;
+  NmeaPort* nmea_port_ = nullptr;
+  TxQueue<1024> nmea_tx_;  // three fixes of all four sentences
+  std::uint32_t nmea_fix_count_ = 0;
   std::uint16_t tx_seq_ = 0;
   SuperloopCounters counters_;
   std::uint64_t next_status_us_ = 0;

@@ -196,6 +196,10 @@ nlohmann::ordered_json settings_to_json(const protocol::Settings& s) {
                  {"motion_incl_sigma_arcsec", s.limits.motion_incl_sigma_arcsec},
                  {"motion_rate_deg_s", s.limits.motion_rate_deg_s},
                  {"settle_ms", s.limits.settle_ms}};
+  j["nmea"] = {{"enabled", s.nmea.enabled != 0},
+               {"talker", std::string{static_cast<char>(s.nmea.talker[0]), static_cast<char>(s.nmea.talker[1])}},
+               {"sentences", s.nmea.sentences},
+               {"every_nth", s.nmea.every_nth}};
   return j;
 }
 

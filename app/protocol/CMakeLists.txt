@@ -5,6 +5,8 @@ add_library(dss_protocol STATIC
   commands.cpp
   frame.cpp
   messages.cpp
+  nmea.cpp
+  nmea_format.cpp
   settings.cpp)
 target_include_directories(dss_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(dss_protocol PUBLIC dss_hal PRIVATE dss_warnings dss_firmware_codegen)
+target_link_libraries(dss_protocol PUBLIC dss_hal PRIVATE dss_core dss_warnings dss_firmware_codegen)

@@ -61,6 +61,7 @@ CommandOutcome apply_command(const Frame& f, const Settings& current, Settings& 
     case kCmdSetMount: return read_group(f, current, &Settings::mount, next);
     case kCmdSetLimits: return read_group(f, current, &Settings::limits, next);
     case kCmdSetDeflection: return read_group(f, current, &Settings::deflection, next);
+    case kCmdSetNmea: return read_group(f, current, &Settings::nmea, next);
     case kCmdGetSettings:
       if (f.payload_size != 0) o.reason = NakReason::kBadLength;
       else o.send_settings = true;

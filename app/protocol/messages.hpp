@@ -24,6 +24,7 @@ inline constexpr std::uint8_t kCmdSetNoise = 0x15;
 inline constexpr std::uint8_t kCmdSetMount = 0x16;
 inline constexpr std::uint8_t kCmdSetLimits = 0x17;
 inline constexpr std::uint8_t kCmdSetDeflection = 0x18;
+inline constexpr std::uint8_t kCmdSetNmea = 0x1A;
 inline constexpr std::uint8_t kCmdGetSettings = 0x1E;
 inline constexpr std::uint8_t kCmdResetSettings = 0x1F;
 

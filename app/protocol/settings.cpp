@@ -33,6 +33,16 @@ bool read_settings(const std::uint8_t* data, std::size_t n, Settings& out) {
   return true;
 }
 
+bool read_settings_layout(std::uint16_t layout, const std::uint8_t* data, std::size_t n,
+                          Settings& out) {
+  if (layout == 0 || layout > kSettingsLayout) return false;
+  if (n != static_cast<std::size_t>(kLayoutBytes[layout])) return false;
+  std::uint8_t full[encoded_size<Settings>()];
+  if (write_settings(Settings{}, full, sizeof full) != sizeof full) return false;
+  for (std::size_t i = 0; i < n; ++i) full[i] = data[i];  // the older layout is a prefix
+  return read_settings(full, sizeof full, out);
+}
+
 bool settings_valid(const Settings& s) {
   std::uint8_t buf[encoded_size<Settings>()];
   const std::size_t n = write_settings(s, buf, sizeof buf);

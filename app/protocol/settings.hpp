@@ -73,6 +73,14 @@ struct LimitSettings {
   std::uint32_t settle_ms = 2000;           // quiet time after motion before fixes count again
 };
 
+// NMEA 0183 output on its own UART (docs/nmea.md).
+struct NmeaSettings {
+  std::uint8_t enabled = 0;                  // 1: sentences follow every `every_nth` FIX
+  std::uint8_t talker[2] = {'G', 'P'};       // talker id, two letters A-Z
+  std::uint8_t sentences = 0x0F;             // bit 0 GGA, 1 GST, 2 RMC, 3 ZDA
+  std::uint8_t every_nth = 1;                // sentences for every n-th FIX frame
+};
+
 struct Settings {
   CalibrationSettings calibration;
   std::uint8_t calibration_set = 0;  // 0 until a calibration is accepted (FIX flag bit 2)
@@ -83,6 +91,7 @@ struct Settings {
   DeflectionSettings deflection;
   BatchSettings batch;
   LimitSettings limits;
+  NmeaSettings nmea;  // layout 2
 };
 
 // Field lists. V provides f64(double&, lo, hi), u8(std::uint8_t&, lo, hi) and
@@ -144,6 +153,13 @@ constexpr void visit_fields(LimitSettings& l, V& v) {
   v.u32(l.settle_ms, 0, 60000);
 }
 template <class V>
+constexpr void visit_fields(NmeaSettings& n, V& v) {
+  v.u8(n.enabled, 0, 1);
+  for (std::uint8_t& c : n.talker) v.u8(c, 'A', 'Z');
+  v.u8(n.sentences, 0, 0x0F);
+  v.u8(n.every_nth, 1, 255);
+}
+template <class V>
 constexpr void visit_fields(Settings& s, V& v) {
   visit_fields(s.calibration, v);
   v.u8(s.calibration_set, 0, 1);
@@ -154,6 +170,7 @@ constexpr void visit_fields(Settings& s, V& v) {
   visit_fields(s.deflection, v);
   visit_fields(s.batch, v);
   visit_fields(s.limits, v);
+  visit_fields(s.nmea, v);
 }
 
 // Serialises fields in list order (little-endian, f64 as IEEE 754 binary64).
@@ -239,5 +256,20 @@ bool settings_valid(const Settings& s);
 std::size_t write_settings(const Settings& s, std::uint8_t* out, std::size_t capacity);
 // Parses and checks; `out` untouched unless the bytes are exactly a valid settings record.
 bool read_settings(const std::uint8_t* data, std::size_t n, Settings& out);
+
+// Layouts of the settings record. A new layout only appends groups at the end of Settings (and
+// of visit_fields), so the bytes of layout k are a prefix of those of layout k + 1. To add a
+// group: append it, bump kSettingsLayout, append its byte count to kLayoutBytes.
+//   1: calibration ... limits (334 bytes)   2: + nmea (5 bytes)
+inline constexpr std::uint16_t kSettingsLayout = 2;
+inline constexpr int kLayoutBytes[kSettingsLayout + 1] = {0, 334, 339};
+static_assert(kLayoutBytes[kSettingsLayout] == encoded_size<Settings>(),
+              "a group was added to Settings: bump kSettingsLayout and extend kLayoutBytes");
+
+// Reads a record written with layout `layout` (1 ... kSettingsLayout): the groups that layout
+// lacks take their defaults, then the whole is checked like read_settings. False for an unknown
+// (newer) layout or a byte count that is not the layout's.
+bool read_settings_layout(std::uint16_t layout, const std::uint8_t* data, std::size_t n,
+                          Settings& out);
 
 }  // namespace dss::protocol

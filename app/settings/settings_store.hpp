@@ -1,7 +1,9 @@
 #pragma once
 // Power-fail-safe settings on any hal::BlockStorage: two slots (blocks 0 and 1), each holding
-//   u16 format (= 1) | u32 sequence | settings record (protocol/settings.hpp)
-// inside the block layer's CRC-32C record. save() always writes the slot NOT in use, with the
+//   u16 layout | u32 sequence | settings record of that layout (protocol/settings.hpp)
+// inside the block layer's CRC-32C record. save() writes the current layout; load() also reads
+// every older layout, the groups it lacks at their defaults (the migration: the next save
+// stores the current layout); a newer layout than this firmware knows counts as corrupt. save() always writes the slot NOT in use, with the
 // next sequence number, and only then switches to it; so a power cut during a write tears at
 // most the slot being written, and load() falls back to the other (older, intact) one. Loaded
 // settings are range-checked like commands: a record that passes its CRC but holds a value out
@@ -16,8 +18,9 @@
 
 namespace dss::settings {
 
-inline constexpr std::uint16_t kRecordFormat = 1;
-inline constexpr std::size_t kRecordSize = 2 + 4 + protocol::encoded_size<protocol::Settings>();
+inline constexpr std::uint16_t kRecordFormat = protocol::kSettingsLayout;
+inline constexpr std::size_t kRecordHeader = 2 + 4;
+inline constexpr std::size_t kRecordSize = kRecordHeader + protocol::encoded_size<protocol::Settings>();
 
 enum class LoadSource : std::uint8_t { kDefaults, kSlot0, kSlot1 };
 
@@ -104,12 +107,12 @@ class SettingsStore {
     std::uint8_t rec[kRecordSize];
     std::size_t n = 0;
     s.status = storage_.read(block, std::span<std::uint8_t>(rec, sizeof rec), n);
-    if (s.status != hal::StorageStatus::kOk || n != kRecordSize) return s;
-    protocol::ByteReader r(rec, 6);
-    const std::uint16_t format = r.u16();
+    if (s.status != hal::StorageStatus::kOk || n < kRecordHeader) return s;
+    protocol::ByteReader r(rec, kRecordHeader);
+    const std::uint16_t layout = r.u16();
     s.sequence = r.u32();
-    if (format != kRecordFormat || s.sequence == 0) return s;
-    s.valid = protocol::read_settings(rec + 6, kRecordSize - 6, s.settings);
+    if (s.sequence == 0) return s;
+    s.valid = protocol::read_settings_layout(layout, rec + kRecordHeader, n - kRecordHeader, s.settings);
     return s;
   }
 

@@ -17,6 +17,7 @@ namespace dss::mcu {
 inline constexpr std::uintptr_t kUart0Base = 0x40004000u;
 inline constexpr std::uintptr_t kUart1Base = 0x40005000u;
 inline constexpr std::uintptr_t kUart2Base = 0x40006000u;
+inline constexpr std::uintptr_t kUart3Base = 0x40007000u;  // QEMU's 4th -serial (mps2.c: UART3)
 inline constexpr std::uint32_t kMps2PclkHz = 25'000'000u;  // mps2-an500 peripheral clock
 
 class CmsdkUart {

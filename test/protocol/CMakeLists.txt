@@ -3,6 +3,8 @@ add_executable(dss_protocol_tests
   test_commands.cpp
   test_crc32c.cpp
   test_frame.cpp
-  test_messages.cpp)
+  test_messages.cpp
+  test_nmea.cpp
+  test_nmea_format.cpp)
 target_link_libraries(dss_protocol_tests PRIVATE dss_protocol GTest::gtest_main dss_warnings)
 gtest_discover_tests(dss_protocol_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

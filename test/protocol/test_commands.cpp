@@ -130,7 +130,7 @@ TEST(Commands, LengthUnknownIdAndTime) {
   Bytes p = payload_of(EopSettings{});
   p.pop_back();
   EXPECT_EQ(apply_command(frame_of(kCmdSetEop, p), current, next).reason, NakReason::kBadLength);
-  EXPECT_EQ(apply_command(frame_of(0x1A, {}), current, next).reason, NakReason::kUnknownCommand);
+  EXPECT_EQ(apply_command(frame_of(0x1D, {}), current, next).reason, NakReason::kUnknownCommand);
   EXPECT_EQ(apply_command(frame_of(kCmdGetSettings, {1}), current, next).reason,
             NakReason::kBadLength);
   EXPECT_TRUE(apply_command(frame_of(kCmdGetSettings, {}), current, next).send_settings);
@@ -156,7 +156,40 @@ TEST(Settings, GroupSizesAreThoseOfProtocolMd) {
   EXPECT_EQ(encoded_size<MountSettings>(), 72);
   EXPECT_EQ(encoded_size<LimitSettings>(), 32);
   EXPECT_EQ(encoded_size<DeflectionSettings>(), 16);
-  EXPECT_EQ(encoded_size<Settings>(), 334);
+  EXPECT_EQ(encoded_size<NmeaSettings>(), 5);
+  EXPECT_EQ(encoded_size<Settings>(), 339);
+}
+
+TEST(Commands, SetNmeaChecksEveryField) {
+  const Settings current;
+  Settings next;
+  NmeaSettings n;
+  n.enabled = 1;
+  n.talker[1] = 'N';
+  n.sentences = 0x03;
+  n.every_nth = 5;
+  ASSERT_EQ(apply_command(frame_of(kCmdSetNmea, payload_of(n)), current, next).reason, NakReason::kNone);
+  EXPECT_EQ(next.nmea.enabled, 1);
+  EXPECT_EQ(next.nmea.talker[1], 'N');
+  EXPECT_EQ(next.nmea.sentences, 0x03);
+  EXPECT_EQ(next.nmea.every_nth, 5);
+  EXPECT_EQ(next.noise.sigma_star_arcsec, current.noise.sigma_star_arcsec);  // the rest kept
+  // Field index, range: enabled 0..1, talker 'A'..'Z', sentences 0..15, every_nth 1..255.
+  const struct {
+    int field;
+    std::uint8_t value;
+  } bad[] = {{0, 2}, {1, 'a'}, {2, '@'}, {3, 0x10}, {4, 0}};
+  for (const auto& b : bad) {
+    Bytes p = payload_of(n);
+    p[static_cast<std::size_t>(b.field)] = b.value;
+    Settings untouched;
+    const CommandOutcome o = apply_command(frame_of(kCmdSetNmea, p), current, untouched);
+    EXPECT_EQ(o.reason, NakReason::kOutOfRange) << b.field;
+    EXPECT_EQ(o.field, b.field);
+  }
+  Bytes p = payload_of(n);
+  p.push_back(0);
+  EXPECT_EQ(apply_command(frame_of(kCmdSetNmea, p), current, next).reason, NakReason::kBadLength);
 }
 
 TEST(Settings, RecordRoundTripsAndIsChecked) {
