@@ -235,10 +235,13 @@ void FrameStreamDecoder::handle(const protocol::Frame& f) {
       FixMessage m;
       if (!decode_fix(f.payload, f.payload_size, m)) return bad("FIX");
       ++counts_.fixes;
+      FixMessage shown = m;
       if (const char* why = implausible_fix(m)) {
         ++counts_.implausible_fixes;
         if (on_error_) on_error_(offset_, why);
+        shown.flags = static_cast<std::uint16_t>(shown.flags & ~kFixValid);
       }
+      if (on_fix) on_fix(shown);
       on_line_(fix_to_json(m, f.sequence));
       return;
     }

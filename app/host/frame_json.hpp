@@ -44,6 +44,10 @@ class FrameStreamDecoder {
   FrameStreamDecoder(LineFn on_line, ErrorFn on_error)
       : on_line_(std::move(on_line)), on_error_(std::move(on_error)) {}
 
+  // Called with every FIX as the fix line shows it (an implausible one with bit 0 cleared),
+  // before the line itself; for bridges that re-encode fixes (dss decode --nmea).
+  std::function<void(const protocol::FixMessage&)> on_fix;
+
   void push(const std::uint8_t* data, std::size_t n);
   // End of the stream: bytes after the last 0x00 are a frame cut short; counted and reported.
   void finish();

@@ -1,7 +1,8 @@
 // `dss decode [FILE|-]`: the firmware's fix link (a byte stream of COBS frames) to JSON lines:
 // fix lines of DESIGN.md §4 with "type": "fix", status lines with "type": "status" (and ack,
 // nak, settings lines). Bad frames are reported on stderr with their byte offset and counted in
-// a summary; ids this decoder does not know are skipped.
+// a summary; ids this decoder does not know are skipped. `--nmea` prints the fixes as the
+// firmware's NMEA 0183 sentences instead (the same encoder; a ground-station bridge, docs/nmea.md).
 #include <CLI/CLI.hpp>
 #include <cerrno>
 #include <cinttypes>
@@ -10,6 +11,7 @@
 #include <string>
 
 #include "host/frame_json.hpp"
+#include "protocol/nmea.hpp"
 #include "tools/subcommands.hpp"
 
 namespace dss::tools {
@@ -18,12 +20,27 @@ int run_decode(int argc, char** argv) {
   CLI::App app{"Decode the firmware's frame stream (FILE or - for stdin) into JSON lines."};
   app.name("dss decode");
   std::string input = "-";
-  bool fixes_only = false, quiet = false, strict = false;
+  bool fixes_only = false, quiet = false, strict = false, nmea = false;
+  std::string talker = "GP";
+  int sentences = protocol::nmea::kAllSentences;
   app.add_option("input", input, "file with the raw bytes of the fix link, or - for stdin");
   app.add_flag("--fixes-only", fixes_only, "print fix lines only");
   app.add_flag("-q,--quiet", quiet, "do not report each bad frame (the summary still counts them)");
   app.add_flag("--strict", strict, "exit with status 1 when any bad frame or implausible fix was seen");
+  app.add_flag("--nmea", nmea, "print NMEA 0183 sentences (RMC, GGA, GST, ZDA) for each fix instead of JSON");
+  app.add_option("--talker", talker, "NMEA talker id (two letters A-Z)")
+      ->check([](const std::string& t) {
+        return t.size() == 2 && t[0] >= 'A' && t[0] <= 'Z' && t[1] >= 'A' && t[1] <= 'Z'
+                   ? std::string() : std::string("two letters A-Z");
+      });
+  app.add_option("--sentences", sentences, "NMEA sentence mask: 1 GGA, 2 GST, 4 RMC, 8 ZDA")
+      ->check(CLI::Range(1, 15));
   CLI11_PARSE(app, argc, argv);
+  protocol::NmeaSettings nmea_settings;
+  nmea_settings.enabled = 1;
+  nmea_settings.talker[0] = static_cast<std::uint8_t>(talker[0]);
+  nmea_settings.talker[1] = static_cast<std::uint8_t>(talker[1]);
+  nmea_settings.sentences = static_cast<std::uint8_t>(sentences);
 
   std::FILE* in = stdin;
   if (input != "-") {
@@ -35,7 +52,7 @@ int run_decode(int argc, char** argv) {
   }
   host::FrameStreamDecoder decoder(
       [&](const nlohmann::ordered_json& j) {
-        if (fixes_only && j["type"] != "fix") return;
+        if (nmea || (fixes_only && j["type"] != "fix")) return;
         std::fputs(j.dump().c_str(), stdout);
         std::fputc('\n', stdout);
         std::fflush(stdout);  // live use behind a pipe
@@ -44,6 +61,14 @@ int run_decode(int argc, char** argv) {
         if (!quiet) std::fprintf(stderr, "dss decode: byte %" PRIu64 ": %s\n",
                                  offset, what.c_str());
       });
+  if (nmea) {
+    decoder.on_fix = [&](const protocol::FixMessage& m) {
+      protocol::nmea::for_each_sentence(m, nmea_settings, [](const char* text, std::size_t n) {
+        std::fwrite(text, 1, n, stdout);
+      });
+      std::fflush(stdout);
+    };
+  }
   std::uint8_t buf[4096];
   for (;;) {
     const std::size_t n = std::fread(buf, 1, sizeof buf, in);

@@ -5,6 +5,8 @@
 // and prints every line it sends (fix lines with their error against the truth) as they come.
 // Faults on every link on request: bytes dropped/flipped by the emulators, an inclinometer
 // unplugged and a stalled tracker for a while, bits flipped on the fix link, a corrupted command.
+// `--nmea FILE` enables the firmware's NMEA output (UART3 in QEMU, --nmea on the host build) and
+// saves its bytes (docs/nmea.md).
 #include <CLI/CLI.hpp>
 #include <fcntl.h>
 #include <signal.h>
@@ -42,7 +44,7 @@ namespace {
 
 struct HilOptions {
   bool host = false;
-  std::string elf, firmware_host, raw_path, truth_path, storage;
+  std::string elf, firmware_host, raw_path, truth_path, storage, nmea_path;
   int frames = 60;
   double timeout_s = 0.0;
   std::uint32_t chunk_delay_us = 0;
@@ -132,6 +134,7 @@ int run_hil(int argc, char** argv) {
   app.add_option("--frames", o.frames, "stop after this many FIX frames")->check(CLI::Range(1, 1000000));
   app.add_option("--timeout-s", o.timeout_s, "give up after this long (default 30 + 1.5 s per frame)");
   app.add_option("--raw", o.raw_path, "save the exact bytes the firmware sent on its fix link");
+  app.add_option("--nmea", o.nmea_path, "enable the firmware's NMEA output (SET_NMEA) and save its bytes");
   app.add_option("--truth", o.truth_path, "write the simulated site as JSON");
   app.add_option("--storage", o.storage, "settings file of the firmware (default: a fresh temporary file)");
   app.add_option("--chunk-delay-us", o.chunk_delay_us, "emulated flash programming time per 32 bytes");
@@ -195,10 +198,11 @@ int run_hil(int argc, char** argv) {
     }
   }
 
-  // The three links: we listen, the firmware connects.
-  hal::posix::TcpServerPort link, tracker_port, incl_port;
+  // The links: we listen, the firmware connects.
+  const bool want_nmea = !o.nmea_path.empty();
+  hal::posix::TcpServerPort link, tracker_port, incl_port, nmea_port;
   if (link.listen(0) != hal::IoStatus::kOk || tracker_port.listen(0) != hal::IoStatus::kOk ||
-      incl_port.listen(0) != hal::IoStatus::kOk) {
+      incl_port.listen(0) != hal::IoStatus::kOk || (want_nmea && nmea_port.listen(0) != hal::IoStatus::kOk)) {
     std::fprintf(stderr, "dss hil: cannot listen on 127.0.0.1\n");
     return 1;
   }
@@ -232,6 +236,7 @@ int run_hil(int argc, char** argv) {
     if (o.firmware_host.empty()) o.firmware_host = bin + "/dss-firmware-host";
     cmd = {o.firmware_host, "--tracker", tcp(tracker_port.port()), "--inclinometer", tcp(incl_port.port()),
            "--link", tcp(link.port()), "--storage", o.storage};
+    if (want_nmea) cmd.insert(cmd.end(), {"--nmea", tcp(nmea_port.port())});
   } else {
     if (o.elf.empty()) o.elf = bin + "/../../cortex-m7/bin/dss-firmware.elf";
     if (::access(o.elf.c_str(), R_OK) != 0) {
@@ -245,6 +250,7 @@ int run_hil(int argc, char** argv) {
            "-serial", tcp(tracker_port.port()) + ",nodelay=on,reconnect=1",
            "-serial", tcp(incl_port.port()) + ",nodelay=on,reconnect=1",
            "-append", "storage=" + o.storage + " chunk_delay_us=" + std::to_string(o.chunk_delay_us)};
+    if (want_nmea) cmd.insert(cmd.end(), {"-serial", tcp(nmea_port.port()) + ",nodelay=on,reconnect=1"});
   }
   std::signal(SIGPIPE, SIG_IGN);
   const pid_t child = spawn(cmd);
@@ -259,6 +265,12 @@ int run_hil(int argc, char** argv) {
   std::FILE* raw = o.raw_path.empty() ? nullptr : std::fopen(o.raw_path.c_str(), "wb");
   if (!o.raw_path.empty() && !raw) {
     std::fprintf(stderr, "dss hil: cannot write %s\n", o.raw_path.c_str());
+    stop_child(child);
+    return 1;
+  }
+  std::FILE* nmea = want_nmea ? std::fopen(o.nmea_path.c_str(), "wb") : nullptr;
+  if (want_nmea && !nmea) {
+    std::fprintf(stderr, "dss hil: cannot write %s\n", o.nmea_path.c_str());
     stop_child(child);
     return 1;
   }
@@ -344,6 +356,11 @@ int run_hil(int argc, char** argv) {
       }
       decoder.push(buf, r.count);
     }
+    for (;;) {
+      const hal::IoResult r = want_nmea ? nmea_port.read(buf) : hal::IoResult{};
+      if (!r.ok() || r.count == 0) break;
+      std::fwrite(buf, 1, r.count, nmea);
+    }
     if (!configured && link.has_client()) {
       configured = true;
       std::uint8_t p[protocol::kMaxPayload];
@@ -357,6 +374,11 @@ int run_hil(int argc, char** argv) {
       protocol::BatchSettings batch;
       batch.frames_per_fix = static_cast<std::uint8_t>(o.pool);
       commands.send(protocol::kCmdSetBatch, p, protocol::encode_group(batch, p, sizeof p));
+      if (want_nmea) {
+        protocol::NmeaSettings nm;
+        nm.enabled = 1;
+        commands.send(protocol::kCmdSetNmea, p, protocol::encode_group(nm, p, sizeof p));
+      }
       settings_wanted = 1;
     }
     if (configured && !corrupted && o.corrupt_command_at_s >= 0 && t_s >= o.corrupt_command_at_s) {
@@ -381,6 +403,7 @@ int run_hil(int argc, char** argv) {
   stop_child(child);
   decoder.finish();  // a frame cut by the stop is reported, not dropped unseen
   if (raw) std::fclose(raw);
+  if (nmea) std::fclose(nmea);
   if (!tmpdir.empty()) {
     std::remove(o.storage.c_str());
     ::rmdir(tmpdir.c_str());
