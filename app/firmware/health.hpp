@@ -7,6 +7,11 @@
 
 namespace dss::firmware {
 
+// The STATUS sensor blocks hold at most kMaxSensorCounters each; both tables are full, which is
+// why the NMEA counters live in SuperloopCounters and not in STATUS (docs/nmea.md).
+static_assert(kTrackerCounterNames.size() <= protocol::kMaxSensorCounters);
+static_assert(kInclinometerCounterNames.size() <= protocol::kMaxSensorCounters);
+
 inline void fill_tracker_counters(const st16rt::St16Counters& c, protocol::SensorHealth& h) {
   const std::uint32_t v[kTrackerCounterNames.size()] = {
       c.requests,     c.results,     c.lost,          c.retries,         c.timeouts,

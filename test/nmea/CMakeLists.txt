@@ -16,3 +16,11 @@ if(DSS_GPSFAKE AND EXISTS ${DSS_TEST_PYTHON} AND TARGET dss)
   set_tests_properties(nmea.gpsd_decodes_host_build PROPERTIES TIMEOUT 300
     LABELS "firmware;hil;nmea" PASS_REGULAR_EXPRESSION "nmea host: passed" RUN_SERIAL TRUE)
 endif()
+
+# The superloop's NMEA path with the emulated sensors on in-memory ports.
+if(TARGET dss_emulators)
+  add_executable(dss_nmea_tests test_superloop_nmea.cpp)
+  target_link_libraries(dss_nmea_tests PRIVATE dss_firmware_app dss_emulators dss_real_sky
+    dss_catalog_firmware dss_hal_fake GTest::gtest_main dss_warnings)
+  gtest_discover_tests(dss_nmea_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endif()
