@@ -123,7 +123,7 @@ TEST(Superloop, CorruptedOrOutOfRangeCommandIsNakedAndChangesNothing) {
   b.send(protocol::kCmdSetCalibration, p, n, 30);  // one bit flipped on the wire
   cal.dt_s = 600.0;                                // out of range (+-60 s)
   b.send(protocol::kCmdSetCalibration, p, protocol::encode_group(cal, p, sizeof p));
-  b.send(0x1A, p, 0);                              // not a command we know
+  b.send(0x1D, p, 0);                              // not a command we know
   const auto msgs = b.run(20);
   std::vector<protocol::NakMessage> naks;
   for (const Msg& m : msgs) {
