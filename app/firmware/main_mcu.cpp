@@ -71,7 +71,7 @@ int main() {
   g_loop.start();
   for (;;) {
     g_loop.step();
-    // A breath between iterations: every iteration polls four peripherals, and under QEMU each
+    // A breath between iterations: every iteration polls five peripherals, and under QEMU each
     // access takes the emulator's global lock; a few hundred cycles idle let its I/O thread
     // deliver UART bytes sooner (round trip of a command 13 -> 4 ms). Costs ~1 us per iteration.
     for (int i = 0; i < 200; ++i) __asm volatile("nop");
