@@ -6,6 +6,7 @@
 #include "host/frame_json.hpp"
 #include "protocol/frame.hpp"
 #include "protocol/messages.hpp"
+#include "protocol/nmea.hpp"
 
 using namespace dss;
 using namespace dss::protocol;
@@ -125,8 +126,16 @@ TEST(FrameStreamDecoder, ImplausibleValidFixesAreShownInvalidAndCounted) {
   std::vector<std::string> errors;
   host::FrameStreamDecoder d([&](const nlohmann::ordered_json& j) { lines.push_back(j); },
                              [&](std::uint64_t, const std::string& e) { errors.push_back(e); });
+  // The bridge (dss decode --nmea) sees them as the lines show them: no position in NMEA.
+  int nmea_positions = 0, nmea_fixes = 0;
+  d.on_fix = [&](const FixMessage& m) {
+    ++nmea_fixes;
+    if (protocol::nmea::reports_position(m)) ++nmea_positions;
+  };
   d.push(stream.data(), stream.size());
   d.finish();
+  EXPECT_EQ(nmea_fixes, static_cast<int>(fixes.size()));
+  EXPECT_EQ(nmea_positions, 0);
   ASSERT_EQ(lines.size(), fixes.size());
   for (const auto& j : lines) {
     EXPECT_EQ(j["valid"], false) << j.dump();
