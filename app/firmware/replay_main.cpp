@@ -10,6 +10,7 @@
 #include "firmware/board_options.hpp"
 #include "firmware/fix_engine.hpp"
 #include "firmware/recorded_frame.hpp"
+#include "protocol/nmea.hpp"
 #include "mcu/cmsdk_timer_clock.hpp"
 #include "mcu/cmsdk_uart.hpp"
 #include "mcu/uart_text.hpp"
@@ -95,6 +96,13 @@ int main() {
       if (dt > warm_max) warm_max = dt;
     }
   }
+  // The NMEA sentences of that fix (all four), timed like the solve.
+  protocol::NmeaSettings nmea;
+  nmea.enabled = 1;
+  std::uint32_t nmea_chars = 0;
+  const std::uint64_t n0 = g_clock.now_ticks();
+  protocol::nmea::for_each_sentence(first, nmea, [&](const char*, std::size_t n) { nmea_chars += static_cast<std::uint32_t>(n); });
+  const std::uint64_t nmea_ticks = g_clock.now_ticks() - n0;
   put("replay: n_stars=");
   put_int(first.n_stars);
   put(" valid=");
@@ -111,6 +119,10 @@ int main() {
   put_int(static_cast<std::int64_t>(warm_min * 40u));
   put("-");
   put_int(static_cast<std::int64_t>(warm_max * 40u));
+  put(" nmea_instructions=");
+  put_int(static_cast<std::int64_t>(nmea_ticks * 40u));
+  put(" nmea_chars=");
+  put_int(nmea_chars);
   put(" stack_used_bytes=");
   put_int(dss_stack_size_bytes() - dss_stack_unused_bytes());
   put(" astro_full=");

@@ -17,13 +17,14 @@ struct UtcFields {
 };
 
 // Proleptic Gregorian date of a day count since 1970-01-01 (days_from_civil's inverse).
-void civil_from_days(std::int64_t z, int& y, int& m, int& d) {
+// Days 2000 ... 2100 only (utc_fields checks), so 32-bit arithmetic.
+void civil_from_days(std::int32_t z, int& y, int& m, int& d) {
   z += 719468;
-  const std::int64_t era = (z >= 0 ? z : z - 146096) / 146097;
-  const std::int64_t doe = z - era * 146097;
-  const std::int64_t yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
-  const std::int64_t doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-  const std::int64_t mp = (5 * doy + 2) / 153;
+  const std::int32_t era = z / 146097;
+  const std::int32_t doe = z - era * 146097;
+  const std::int32_t yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+  const std::int32_t doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+  const std::int32_t mp = (5 * doy + 2) / 153;
   d = static_cast<int>(doy - (153 * mp + 2) / 5 + 1);
   m = static_cast<int>(mp < 10 ? mp + 3 : mp - 9);
   y = static_cast<int>(yoe + era * 400 + (m <= 2 ? 1 : 0));
@@ -32,9 +33,9 @@ void civil_from_days(std::int64_t z, int& y, int& m, int& d) {
 UtcFields utc_fields(std::int64_t t_utc_us) {
   UtcFields u;
   if (t_utc_us < kMinTimeUtcUs || t_utc_us >= kMaxTimeUtcUs) return u;  // time not set
-  const std::int64_t cs = (t_utc_us + 5000) / 10000;
-  const std::int64_t days = cs / 8'640'000;
-  std::int64_t rest = cs % 8'640'000;
+  const std::int64_t cs = (t_utc_us + 5000) / 10000;  // 64-bit divisions once, then 32-bit
+  const auto days = static_cast<std::int32_t>(cs / 8'640'000);
+  auto rest = static_cast<std::int32_t>(cs - static_cast<std::int64_t>(days) * 8'640'000);
   civil_from_days(days, u.year, u.month, u.day);
   u.hour = static_cast<int>(rest / 360'000);
   rest %= 360'000;
@@ -61,11 +62,14 @@ void put_time(TextWriter& w, const UtcFields& u) {
 void put_angle(TextWriter& w, double deg, int deg_digits, char positive, char negative) {
   std::int64_t units = 0;  // 1e-7 arc-minutes
   scaled_round(std::fabs(deg) * 60.0, 7, units);
-  constexpr std::int64_t kPerMinute = 10'000'000, kPerDegree = 60 * kPerMinute;
-  put_uint(w, static_cast<std::uint64_t>(units / kPerDegree), deg_digits);
-  put_uint(w, static_cast<std::uint64_t>(units % kPerDegree / kPerMinute), 2);
+  constexpr std::int64_t kPerDegree = 600'000'000;
+  constexpr std::uint32_t kPerMinute = 10'000'000;
+  const std::int64_t whole_deg = units / kPerDegree;  // the one 64-bit division
+  const auto rest = static_cast<std::uint32_t>(units - whole_deg * kPerDegree);
+  put_uint(w, static_cast<std::uint64_t>(whole_deg), deg_digits);
+  put_uint(w, rest / kPerMinute, 2);
   w.put('.');
-  put_uint(w, static_cast<std::uint64_t>(units % kPerMinute), 7);
+  put_uint(w, rest % kPerMinute, 7);
   w.put(',');
   w.put(deg < 0.0 && units != 0 ? negative : positive);
 }

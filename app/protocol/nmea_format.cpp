@@ -30,10 +30,15 @@ bool scaled_round(double x, int decimals, std::int64_t& out) {
 void put_uint(TextWriter& w, std::uint64_t value, int width) {
   char digits[20];
   int n = 0;
-  do {
+  while (value > 0xFFFFFFFFu) {  // 64-bit division is a library call on a 32-bit core
     digits[n++] = static_cast<char>('0' + value % 10u);
     value /= 10u;
-  } while (value != 0u);
+  }
+  auto v = static_cast<std::uint32_t>(value);
+  do {
+    digits[n++] = static_cast<char>('0' + v % 10u);
+    v /= 10u;
+  } while (v != 0u);
   for (int i = n; i < width; ++i) w.put('0');
   while (n > 0) w.put(digits[--n]);
 }
