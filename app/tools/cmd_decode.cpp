@@ -2,7 +2,9 @@
 // fix lines of DESIGN.md §4 with "type": "fix", status lines with "type": "status" (and ack,
 // nak, settings lines). Bad frames are reported on stderr with their byte offset and counted in
 // a summary; ids this decoder does not know are skipped. On a terminal the live table instead
-// (live_output.hpp); -f follows a growing file, a FIFO or a port until interrupted.
+// (live_output.hpp); -f follows a growing file, a FIFO or a port until interrupted. `--nmea`
+// prints the fixes as the firmware's NMEA 0183 sentences instead (the same encoder; a
+// ground-station bridge, docs/nmea.md).
 #include <CLI/CLI.hpp>
 #include <fcntl.h>
 #include <unistd.h>
@@ -15,6 +17,7 @@
 #include <string>
 
 #include "host/frame_json.hpp"
+#include "protocol/nmea.hpp"
 #include "tools/fix_plot.hpp"
 #include "tools/fix_truth.hpp"
 #include "tools/live_output.hpp"
@@ -28,8 +31,10 @@ int run_decode(int argc, char** argv) {
                "on a terminal)."};
   app.name("dss decode");
   std::string input = "-";
-  bool fixes_only = false, quiet = false, strict = false, follow = false, json = false;
+  bool fixes_only = false, quiet = false, strict = false, follow = false, json = false, nmea = false;
   std::string truth_path, plot_path;
+  std::string talker = "GP";
+  int sentences = protocol::nmea::kAllSentences;
   app.add_option("input", input, "file with the raw bytes of the fix link, or - for stdin");
   app.add_flag("-f,--follow", follow, "at the end wait for more (a growing file, a FIFO, a port) until interrupted");
   app.add_flag("--json", json, "JSON lines even on a terminal (default there: the live table)");
@@ -38,7 +43,20 @@ int run_decode(int argc, char** argv) {
   app.add_flag("--fixes-only", fixes_only, "print fix lines only");
   app.add_flag("-q,--quiet", quiet, "do not report each bad frame (the summary still counts them)");
   app.add_flag("--strict", strict, "exit with status 1 when any bad frame or implausible fix was seen");
+  app.add_flag("--nmea", nmea, "print NMEA 0183 sentences (RMC, GGA, GST, ZDA) for each fix instead of JSON");
+  app.add_option("--talker", talker, "NMEA talker id (two letters A-Z)")
+      ->check([](const std::string& t) {
+        return t.size() == 2 && t[0] >= 'A' && t[0] <= 'Z' && t[1] >= 'A' && t[1] <= 'Z'
+                   ? std::string() : std::string("two letters A-Z");
+      });
+  app.add_option("--sentences", sentences, "NMEA sentence mask: 1 GGA, 2 GST, 4 RMC, 8 ZDA")
+      ->check(CLI::Range(1, 15));
   CLI11_PARSE(app, argc, argv);
+  protocol::NmeaSettings nmea_settings;
+  nmea_settings.enabled = 1;
+  nmea_settings.talker[0] = static_cast<std::uint8_t>(talker[0]);
+  nmea_settings.talker[1] = static_cast<std::uint8_t>(talker[1]);
+  nmea_settings.sentences = static_cast<std::uint8_t>(sentences);
 
   std::optional<Truth> truth;
   if (!truth_path.empty()) {
@@ -69,6 +87,7 @@ int run_decode(int argc, char** argv) {
   FixSummary summary;
   host::FrameStreamDecoder decoder(
       [&](const nlohmann::ordered_json& line) {
+        if (nmea) return;
         if (line["type"] != "fix") return out.emit(line);
         nlohmann::ordered_json j = line;
         if (truth) add_error_against_truth(j, *truth);
@@ -79,6 +98,14 @@ int run_decode(int argc, char** argv) {
       [&](std::uint64_t offset, const std::string& what) {
         if (!quiet) out.error("byte " + std::to_string(offset) + ": " + what);
       });
+  if (nmea) {
+    decoder.on_fix = [&](const protocol::FixMessage& m) {
+      protocol::nmea::for_each_sentence(m, nmea_settings, [](const char* text, std::size_t n) {
+        std::fwrite(text, 1, n, stdout);
+      });
+      std::fflush(stdout);
+    };
+  }
   std::string read_error;
   const StreamEnd end = read_stream(fd, follow, [&](const std::uint8_t* b, std::size_t n) { decoder.push(b, n); },
                                     read_error);
