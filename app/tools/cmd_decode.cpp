@@ -83,17 +83,20 @@ int run_decode(int argc, char** argv) {
     std::fprintf(stderr, "dss decode: cannot set %s raw: %s\n", input.c_str(), why.c_str());
     return 1;
   }
-  LiveOutput out(stdout, "dss decode", {.json = json, .fixes_only = fixes_only});
+  // NMEA on stdout is text for a ground station, never the table.
+  LiveOutput out(stdout, "dss decode", {.json = json || nmea, .fixes_only = fixes_only});
   FixSummary summary;
   host::FrameStreamDecoder decoder(
       [&](const nlohmann::ordered_json& line) {
-        if (nmea) return;
-        if (line["type"] != "fix") return out.emit(line);
+        if (line["type"] != "fix") {
+          if (!nmea) out.emit(line);
+          return;
+        }
         nlohmann::ordered_json j = line;
         if (truth) add_error_against_truth(j, *truth);
         summary.add(j);
         if (plot.wanted()) plot.add(j);
-        out.emit(j);
+        if (!nmea) out.emit(j);
       },
       [&](std::uint64_t offset, const std::string& what) {
         if (!quiet) out.error("byte " + std::to_string(offset) + ": " + what);
