@@ -1,3 +1,8 @@
+# The defaults every layer shares (noise, site, epoch, seed): one constexpr header, no code; the
+# protocol's settings include it without linking the core.
+add_library(dss_defaults INTERFACE)
+target_include_directories(dss_defaults INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+
 # The allocation-free core (firmware path): fixed-size Eigen, no I/O, no heap, no exceptions.
 add_library(dss_core STATIC
   core/checked_inverse.cpp
@@ -10,7 +15,7 @@ add_library(dss_core STATIC
   core/star_batch.cpp
 )
 target_include_directories(dss_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dss_core PUBLIC Eigen3::Eigen dss_eigen_config PRIVATE dss_warnings dss_firmware_codegen)
+target_link_libraries(dss_core PUBLIC dss_defaults Eigen3::Eigen dss_eigen_config PRIVATE dss_warnings dss_firmware_codegen)
 
 # Host-only simulation helpers (random scenes for tests, demos and Monte Carlo).
 if(NOT DSS_TARGET_MCU)

@@ -9,6 +9,7 @@
 #include <random>
 #include <span>
 
+#include "core/defaults.hpp"
 #include "core/inclinometer_model.hpp"
 #include "core/types.hpp"
 #include "st16rt/st16rt_result.hpp"
@@ -22,20 +23,20 @@ struct StarSighting {
 };
 
 struct SceneConfig {
-  double lat_deg = 43.6577;       // site (geodetic)
-  double lon_deg = -79.3788;
+  double lat_deg = defaults::kSiteLatDeg;  // site (geodetic)
+  double lon_deg = defaults::kSiteLonDeg;
   double heading_deg = 30.0;      // azimuth of the inclinometer x axis
   double beta_deg = 1.5;          // tilt of the inclinometer (C_AL = R1(gamma) R2(beta))
   double gamma_deg = -0.8;
-  std::int64_t t0_utc_us = 1'622'520'720'000'000;  // 2021-06-01T04:12:00Z at emulator start
+  std::int64_t t0_utc_us = defaults::kEpochUtcUs;  // scene UTC at emulator start
   Mat3 c_sa = Mat3::Identity();
   int n_stars = 10;
-  double sigma_star_arcsec = 7.2;
-  double sigma_incl_arcsec = 3.6;
+  double sigma_star_arcsec = defaults::kSigmaStarArcsec;
+  double sigma_incl_arcsec = defaults::kSigmaInclArcsec;
   InclinometerCalibration incl_errors{};  // the emulated unit's true (unknown to the host) errors
   double temp_c = 21.4;                   // inclinometer temperature
   double temp_drift_c_per_s = 0.0;
-  std::uint64_t seed = 1;
+  std::uint64_t seed = defaults::kSeed;
 };
 
 // Where the tracker's stars come from.

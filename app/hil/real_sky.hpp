@@ -11,6 +11,7 @@
 
 #include "astro/earth_orientation.hpp"
 #include "astro/refraction.hpp"
+#include "core/defaults.hpp"
 #include "core/types.hpp"
 
 namespace dss::hil {
@@ -20,7 +21,7 @@ struct RealSkyConfig {
   double half_fov_x_rad = 10.1 * kRadPerDeg;  // the paper's 2592 x 1944 px, 2.2 um, 16 mm
   double half_fov_y_rad = 7.6 * kRadPerDeg;
   int max_stars = 10;
-  double sigma_star_rad = 7.2 * kRadPerArcsec;
+  double sigma_star_rad = defaults::kSigmaStarArcsec * kRadPerArcsec;
   astro::EarthOrientationParams eop{};
   astro::Atmosphere atmosphere{};
 };

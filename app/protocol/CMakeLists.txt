@@ -7,4 +7,4 @@ add_library(dss_protocol STATIC
   messages.cpp
   settings.cpp)
 target_include_directories(dss_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(dss_protocol PUBLIC dss_hal PRIVATE dss_warnings dss_firmware_codegen)
+target_link_libraries(dss_protocol PUBLIC dss_hal dss_defaults PRIVATE dss_warnings dss_firmware_codegen)

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "core/defaults.hpp"
 #include "protocol/byte_io.hpp"
 
 namespace dss::protocol {
@@ -41,8 +42,8 @@ struct AtmosphereSettings {
 };
 
 struct NoiseSettings {
-  double sigma_star_arcsec = 7.2;
-  double sigma_incl_arcsec = 3.6;
+  double sigma_star_arcsec = defaults::kSigmaStarArcsec;
+  double sigma_incl_arcsec = defaults::kSigmaInclArcsec;
 };
 
 struct MountSettings {

@@ -1,4 +1,9 @@
 
+# The options the subcommands share (shared_options.hpp), a library so that tests check it too.
+add_library(dss_tools_options STATIC shared_options.cpp)
+target_include_directories(dss_tools_options PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(dss_tools_options PUBLIC dss_host dss_protocol CLI11::CLI11 PRIVATE dss_warnings)
+
 add_executable(dss
   dss_main.cpp
   cmd_calibrate.cpp
@@ -13,7 +18,7 @@ add_executable(dss
   cmd_upload_calibration.cpp
   port_spec.cpp)
 target_include_directories(dss PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(dss PRIVATE dss_host dss_calib dss_host_catalog dss_host_sim dss_astro_iau2000a dss_sim
+target_link_libraries(dss PRIVATE dss_tools_options dss_host dss_calib dss_host_catalog dss_host_sim dss_astro_iau2000a dss_sim
   dss_sim_catalog dss_real_sky
   dss_drivers dss_protocol dss_hal_posix dss_hal_libusb dss_emulators CLI11::CLI11 dss_warnings)
 # The tracker emulated by the host tools reports stars the firmware's catalog holds.

@@ -3,11 +3,9 @@
 // parameters the mask selects, writes one JSON object to stdout (calibration, sigma, metrics,
 // svd, ...) and the readable report to stderr or --report FILE.
 #include <CLI/CLI.hpp>
-#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include "calib/calibrate.hpp"
 #include "calib/campaign_from_log.hpp"
@@ -15,58 +13,24 @@
 #include "calib/report.hpp"
 #include "calib/result_json.hpp"
 #include "host/config.hpp"
+#include "tools/shared_options.hpp"
 #include "tools/subcommands.hpp"
 
 namespace dss::tools {
-
-namespace {
-
-bool parse_site(const std::string& text, calib::CalSite& site, std::string& error) {
-  double v[3];
-  std::stringstream ss(text);
-  std::string part;
-  int n = 0;
-  while (std::getline(ss, part, ',')) {
-    if (n == 3) {  // a fourth field
-      error = "--site wants LAT_DEG,LON_DEG,H_M (3 fields, got more)";
-      return false;
-    }
-    char* end = nullptr;
-    v[n] = std::strtod(part.c_str(), &end);
-    if (part.empty() || end == part.c_str() || *end != '\0' || !std::isfinite(v[n])) {
-      error = "--site: '" + part + "' is not a number";
-      return false;
-    }
-    ++n;
-  }
-  if (n != 3 || (!text.empty() && text.back() == ',')) {
-    error = "--site wants LAT_DEG,LON_DEG,H_M";
-    return false;
-  }
-  if (std::fabs(v[0]) > 90.0 || std::fabs(v[1]) > 360.0) {
-    error = "--site: latitude must be within +-90 deg and longitude within +-360 deg";
-    return false;
-  }
-  site.lat_rad = v[0] * kRadPerDeg;
-  site.lon_rad = v[1] * kRadPerDeg;
-  site.h_m = v[2];
-  return true;
-}
-
-}  // namespace
 
 int run_calibrate(int argc, char** argv) {
   CLI::App app{"Fit the calibration (paper Table 1) at a known site from an observation log.\n"
                "Parameters: r_x1 r_x2 r_x3 r_y1 r_y2 r_y3 dt_s dphi_rad S_x S_y K_S_x K_S_y K_Z_x "
                "K_Z_y (groups: r_x r_y S K_S K_Z)."};
   app.name("dss calibrate");
-  std::string config_path, log_path, site_text, fit_list, omit_list, report_path;
+  std::string config_path, log_path, fit_list, omit_list, report_path, body;
   calib::CalibrationOptions options;
   app.add_option("--config", config_path, "configuration JSON (its calibration is the start)")
       ->required();
   app.add_option("--log", log_path, "observation log (JSON Lines)")->required();
-  app.add_option("--site", site_text, "known site: LAT_DEG,LON_DEG,H_M (geodetic, WGS 84)")
-      ->required();
+  // The calibration site is surveyed truth: all three coordinates, none defaulted.
+  SiteOptions site_options(app, SiteHeight::kRequired, SiteNeed::kRequired);
+  add_body_option(app, body);
   auto* fit_opt = app.add_option("--fit", fit_list, "comma-separated parameters to fit (default all)");
   app.add_option("--omit", omit_list, "comma-separated parameters to hold at the start")
       ->excludes(fit_opt);
@@ -82,11 +46,14 @@ int run_calibrate(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   std::string error;
-  calib::CalSite site;
-  if (!parse_site(site_text, site, error)) {
+  if (!site_options.resolve(error)) {
     std::fprintf(stderr, "dss calibrate: %s\n", error.c_str());
     return 2;
   }
+  calib::CalSite site;
+  site.lat_rad = site_options.site.lat_deg * kRadPerDeg;
+  site.lon_rad = site_options.site.lon_deg * kRadPerDeg;
+  site.h_m = site_options.site.h_m;
   if (!fit_list.empty() && !calib::parse_param_list(fit_list, options.fit, error)) {
     std::fprintf(stderr, "dss calibrate: --fit: %s\n", error.c_str());
     return 2;

@@ -12,6 +12,7 @@
 #include "core/geodesy.hpp"
 #include "host/fix_record.hpp"
 #include "sim/synthetic_frame.hpp"
+#include "tools/shared_options.hpp"
 #include "tools/subcommands.hpp"
 
 namespace dss::tools {
@@ -20,16 +21,16 @@ int run_demo(int argc, char** argv) {
   CLI::App app{"Solve simulated frames at a random site; print fix lines and their error."};
   app.name("dss demo");
   int frames = 20, stars = 10;
-  std::uint64_t seed = 1;
-  double sigma_star_arcsec = 7.2, sigma_incl_arcsec = 3.6, tilt_sigma_deg = 2.0;
+  std::uint64_t seed = defaults::kSeed;
+  Noise noise_opt;
+  std::string body;
+  double tilt_sigma_deg = 2.0;
   bool unit_norm = false;
   app.add_option("--frames", frames, "frames to simulate")->check(CLI::Range(1, 1000000));
   app.add_option("--stars", stars, "stars per frame")->check(CLI::Range(3, kMaxStars));
-  app.add_option("--seed", seed, "random seed");
-  app.add_option("--sigma-star-arcsec", sigma_star_arcsec, "star direction noise per axis")
-      ->check(CLI::Range(0.0, 3600.0));
-  app.add_option("--sigma-incl-arcsec", sigma_incl_arcsec, "inclinometer noise per axis")
-      ->check(CLI::Range(0.0, 3600.0));
+  add_seed_option(app, seed);
+  add_noise_options(app, noise_opt);
+  add_body_option(app, body);
   app.add_option("--tilt-sigma-deg", tilt_sigma_deg, "boresight tilt from zenith, 1 sigma")
       ->check(CLI::Range(0.0, 20.0));
   app.add_flag("--unit-norm", unit_norm, "use the exact unit-norm (Lagrange) solve");
@@ -42,8 +43,8 @@ int run_demo(int argc, char** argv) {
   sim::SyntheticScene scene;
   scene.lat_rad = std::asin(2.0 * u01(rng) - 1.0) * 0.95;
   scene.lon_rad = (2.0 * u01(rng) - 1.0) * kPi;
-  scene.sigma_star_rad = sigma_star_arcsec * kRadPerArcsec;
-  scene.sigma_incl_rad = sigma_incl_arcsec * kRadPerArcsec;
+  scene.sigma_star_rad = noise_opt.sigma_star_arcsec * kRadPerArcsec;
+  scene.sigma_incl_rad = noise_opt.sigma_incl_arcsec * kRadPerArcsec;
   const NoiseModel noise{scene.sigma_star_rad, scene.sigma_incl_rad};
   std::fprintf(stderr, "dss demo: site lat %.6f deg, lon %.6f deg; %d frames of %d stars\n",
                scene.lat_rad * kDegPerRad, scene.lon_rad * kDegPerRad, frames, stars);

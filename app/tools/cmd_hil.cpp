@@ -32,6 +32,7 @@
 #include "host/frame_json.hpp"
 #include "protocol/commands.hpp"
 #include "protocol/frame.hpp"
+#include "tools/shared_options.hpp"
 #include "tools/subcommands.hpp"
 
 extern char** environ;
@@ -49,11 +50,13 @@ struct HilOptions {
   int pool = 1;
   bool quiet_status = false;
   // Scene.
-  double lat_deg = NAN, lon_deg = NAN, heading_deg = NAN, beta_deg = 1.5, gamma_deg = -0.8;
-  std::int64_t t0_utc_us = 1'622'520'720'000'000;
+  double lat_deg = 0, lon_deg = 0, h_m = 0, heading_deg = NAN, beta_deg = 1.5, gamma_deg = -0.8;
+  bool random_site = false;
+  std::int64_t t0_utc_us = 0;
   int stars = 10;
-  double sigma_star_arcsec = 7.2, sigma_incl_arcsec = 3.6;
-  std::uint64_t seed = 1;
+  double sigma_star_arcsec = 0, sigma_incl_arcsec = 0;
+  std::uint64_t seed = defaults::kSeed;
+  std::string body;
   // Faults.
   double tracker_drop = 0, tracker_flip = 0, incl_drop = 0, incl_flip = 0, link_flip = 0;
   double unplug_incl_at_s = -1, unplug_s = 5, stall_tracker_at_s = -1, stall_s = 3;
@@ -137,16 +140,22 @@ int run_hil(int argc, char** argv) {
   app.add_option("--chunk-delay-us", o.chunk_delay_us, "emulated flash programming time per 32 bytes");
   app.add_option("--pool", o.pool, "frames pooled per fix (SET_BATCH)")->check(CLI::Range(1, 16));
   app.add_flag("--quiet-status", o.quiet_status, "do not print status lines");
-  app.add_option("--lat-deg", o.lat_deg, "site latitude (default: random from --seed)")->check(CLI::Range(-80.0, 80.0));
-  app.add_option("--lon-deg", o.lon_deg, "site longitude (default: random from --seed)")->check(CLI::Range(-180.0, 180.0));
+  SiteOptions site_options(app, SiteHeight::kOptional, SiteNeed::kDefaulted);
+  auto* random_site = app.add_flag("--random-site", o.random_site,
+                                   "draw the site from --seed (latitude within +-53 deg)");
+  for (const auto& name : {"--lat-deg", "--lon-deg", "--h-m", "--site"}) random_site->excludes(name);
+  add_body_option(app, o.body);
   app.add_option("--heading-deg", o.heading_deg, "azimuth of the inclinometer x axis (default: random)");
   app.add_option("--beta-deg", o.beta_deg, "inclinometer tilt beta")->check(CLI::Range(-20.0, 20.0));
   app.add_option("--gamma-deg", o.gamma_deg, "inclinometer tilt gamma")->check(CLI::Range(-20.0, 20.0));
-  app.add_option("--t0-utc-us", o.t0_utc_us, "scene UTC when the sensors start, us since 1970");
+  Epoch epoch;
+  add_epoch_option(app, epoch);
+  app.add_option("--t0-utc-us", o.t0_utc_us, "the same as --epoch, in us since 1970 (UTC)")
+      ->excludes(epoch.option);
   app.add_option("--stars", o.stars, "stars per tracker frame")->check(CLI::Range(3, 64));
-  app.add_option("--sigma-star-arcsec", o.sigma_star_arcsec, "star direction noise per axis")->check(CLI::Range(0.0, 600.0));
-  app.add_option("--sigma-incl-arcsec", o.sigma_incl_arcsec, "inclinometer noise per axis")->check(CLI::Range(0.0, 600.0));
-  app.add_option("--seed", o.seed, "scene random seed");
+  Noise noise;
+  add_noise_options(app, noise);
+  add_seed_option(app, o.seed);
   app.add_option("--tracker-drop", o.tracker_drop, "tracker link: probability a byte is dropped")->check(CLI::Range(0.0, 1.0));
   app.add_option("--tracker-flip", o.tracker_flip, "tracker link: probability a byte has a bit flipped")->check(CLI::Range(0.0, 1.0));
   app.add_option("--incl-drop", o.incl_drop, "inclinometer link: probability a byte is dropped")->check(CLI::Range(0.0, 1.0));
@@ -160,12 +169,24 @@ int run_hil(int argc, char** argv) {
                  "send a SET_CALIBRATION with a flipped bit at this time, then GET_SETTINGS");
   app.get_formatter()->column_width(36);
   CLI11_PARSE(app, argc, argv);
+  std::string error;
+  if (!site_options.resolve(error)) {
+    std::fprintf(stderr, "dss hil: %s\n", error.c_str());
+    return 2;
+  }
+  o.lat_deg = site_options.site.lat_deg;
+  o.lon_deg = site_options.site.lon_deg;
+  o.h_m = site_options.site.h_m;
+  if (app.count("--t0-utc-us") == 0) o.t0_utc_us = epoch.utc.t_utc_us;
+  o.sigma_star_arcsec = noise.sigma_star_arcsec;
+  o.sigma_incl_arcsec = noise.sigma_incl_arcsec;
 
   // The scene.
   std::mt19937_64 rng(o.seed);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
-  if (std::isnan(o.lat_deg)) o.lat_deg = std::asin(1.6 * u01(rng) - 0.8) * kDegPerRad;
-  if (std::isnan(o.lon_deg)) o.lon_deg = 360.0 * u01(rng) - 180.0;
+  const double random_lat_deg = std::asin(1.6 * u01(rng) - 0.8) * kDegPerRad;
+  const double random_lon_deg = 360.0 * u01(rng) - 180.0;
+  if (o.random_site) o.lat_deg = random_lat_deg, o.lon_deg = random_lon_deg, o.h_m = 0.0;
   if (std::isnan(o.heading_deg)) o.heading_deg = 360.0 * u01(rng);
   emu::SceneConfig sc;
   sc.lat_deg = o.lat_deg;
@@ -183,12 +204,12 @@ int run_hil(int argc, char** argv) {
   sky.max_stars = o.stars;
   sky.sigma_star_rad = o.sigma_star_arcsec * kRadPerArcsec;
   const double lat_rad = o.lat_deg * kRadPerDeg, lon_rad = o.lon_deg * kRadPerDeg;
-  emu::SceneModel scene(sc, std::make_unique<hil::RealSkySource>(sky, lat_rad, lon_rad, 0.0));
+  emu::SceneModel scene(sc, std::make_unique<hil::RealSkySource>(sky, lat_rad, lon_rad, o.h_m));
   emu::St16Device tracker_dev(scene);
   emu::TiltDevice tilt_dev(scene);
   if (!o.truth_path.empty()) {
     std::ofstream t(o.truth_path);
-    t << nlohmann::json{{"lat_deg", o.lat_deg}, {"lon_deg", o.lon_deg}, {"h_m", 0.0}}.dump() << "\n";
+    t << nlohmann::json{{"lat_deg", o.lat_deg}, {"lon_deg", o.lon_deg}, {"h_m", o.h_m}}.dump() << "\n";
     if (!t) {
       std::fprintf(stderr, "dss hil: cannot write %s\n", o.truth_path.c_str());
       return 1;
@@ -350,8 +371,11 @@ int run_hil(int argc, char** argv) {
       // The tracker's UTC now (its clock starts at t0 with its first byte, or here).
       protocol::encode_set_time(tracker_dev.utc_us(now, sc.t0_utc_us), p, sizeof p);
       commands.send(protocol::kCmdSetTime, p, 8);
-      protocol::NoiseSettings noise{std::max(o.sigma_star_arcsec, 0.01), std::max(o.sigma_incl_arcsec, 0.01)};
-      commands.send(protocol::kCmdSetNoise, p, protocol::encode_group(noise, p, sizeof p));
+      // The firmware's noise model needs sigma > 0: a noise-free scene is modelled at its minimum.
+      const double sigma_min = noise_range_arcsec().firmware_min;
+      protocol::NoiseSettings model{std::max(o.sigma_star_arcsec, sigma_min),
+                                    std::max(o.sigma_incl_arcsec, sigma_min)};
+      commands.send(protocol::kCmdSetNoise, p, protocol::encode_group(model, p, sizeof p));
       // The emulated unit has no calibration errors: upload that (exact) calibration.
       commands.send(protocol::kCmdSetCalibration, p, protocol::encode_group(protocol::CalibrationSettings{}, p, sizeof p));
       protocol::BatchSettings batch;

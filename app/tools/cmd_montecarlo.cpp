@@ -17,6 +17,7 @@
 #include "sim/performance_map.hpp"
 #include "sim/sky_source.hpp"
 #include "tools/progress_bar.hpp"
+#include "tools/shared_options.hpp"
 #include "tools/subcommands.hpp"
 
 namespace dss::tools {
@@ -35,9 +36,9 @@ struct Options {
   bool quick = false;
   std::string out_dir;
   int threads = 0;
-  std::uint64_t seed = 1;
-  std::string sky = "catalog";
-  double lat_deg = 43.7735, lon_deg = -79.5019, era_deg = 0.0;
+  std::uint64_t seed = defaults::kSeed;
+  std::string sky = "catalog", body;
+  double era_deg = 0.0;
   int max_stars = 10;
   double mag_limit = 9.0;
   int steps = 0, images = 0;  // 0: the figure's size (quick or full)
@@ -242,7 +243,7 @@ int run_fig10(const Options& o, const sim::SkySource& sky, SweepConfig config) {
   // articulate within 0.02 deg (repeatability 0.001 deg = 3.6"); star tracker 7.2" for both.
   const Mechanization mechs[] = {
       {"strapdown", TiltModel::kUniformAngle, 10.0, 1.3, 0.0038 * 3600.0, 1580.0},
-      {"articulate", TiltModel::kUniformAngle, 0.02, 1.5, 3.6, 241.0},
+      {"articulate", TiltModel::kUniformAngle, 0.02, 1.5, defaults::kSigmaInclArcsec, 241.0},
   };
   const int grid = o.grid > 0 ? o.grid : (o.quick ? 9 : 31);
   const int trials = o.trials > 0 ? o.trials : (o.quick ? 100 : 500);
@@ -258,7 +259,7 @@ int run_fig10(const Options& o, const sim::SkySource& sky, SweepConfig config) {
     thresholds += fmt("%s,%s,%.4f,%s,%s,%.4f,%.2f,%.4f,%.4f,%.4f,%.4f,%.2f,%.1f,%d\n", m.name,
                       model, tilt_deg, sky_mode, source, s.ratio(), m.paper_ratio, s.star_arcsec_for(100.0),
                       s.incl_arcsec_for(100.0), s.star_arcsec_for(25.0), s.incl_arcsec_for(25.0),
-                      s.sigma_geo_m(7.2, m.own_incl_arcsec), m.paper_sigma_geo_m, s.n);
+                      s.sigma_geo_m(defaults::kSigmaStarArcsec, m.own_incl_arcsec), m.paper_sigma_geo_m, s.n);
   };
   long fixes = 0;
   const Timer timer;
@@ -332,15 +333,15 @@ int run_montecarlo(int argc, char** argv) {
       ->required()->check(CLI::IsMember({7, 8, 9, 10}));
   app.add_option("--out", o.out_dir, "output directory (created)")->required();
   app.add_flag("--quick", o.quick, "small sizes, for tests");
-  app.add_option("--threads", o.threads, "worker threads (default: all cores)")
+  app.add_option("--threads", o.threads, "worker threads (default: all cores; results do not depend on it)")
       ->check(CLI::Range(1, 256));
-  app.add_option("--seed", o.seed, "random seed (results do not depend on --threads)");
+  add_seed_option(app, o.seed);
   app.add_option("--sky", o.sky,
                  "star source: catalog (the built-in catalog, J2000 positions) or synthetic "
                  "(uniform sky with the real sky's counts per magnitude)")
       ->check(CLI::IsMember({"catalog", "synthetic"}));
-  app.add_option("--lat-deg", o.lat_deg, "site geodetic latitude")->check(CLI::Range(-89.0, 89.0));
-  app.add_option("--lon-deg", o.lon_deg, "site east longitude")->check(CLI::Range(-180.0, 180.0));
+  SiteOptions site_options(app, SiteHeight::kNone, SiteNeed::kDefaulted);
+  add_body_option(app, o.body);
   app.add_option("--era-deg", o.era_deg, "Earth rotation angle (which sky is overhead)");
   app.add_option("--max-stars", o.max_stars, "brightest stars used per image")
       ->check(CLI::Range(3, kMaxStars));
@@ -375,6 +376,11 @@ int run_montecarlo(int argc, char** argv) {
                "solve with the exact unit-norm solve (eq. 17-22) instead of eq. 25");
   app.get_formatter()->column_width(34);
   CLI11_PARSE(app, argc, argv);
+  std::string error;
+  if (!site_options.resolve(error)) {
+    std::fprintf(stderr, "dss montecarlo: %s\n", error.c_str());
+    return 2;
+  }
   if (o.noise_max_m < o.noise_min_m || o.grid_max_arcsec < o.grid_min_arcsec) {
     std::fprintf(stderr, "dss montecarlo: a range's maximum is below its minimum\n");
     return 2;
@@ -392,8 +398,8 @@ int run_montecarlo(int argc, char** argv) {
   }
 
   SweepConfig config;
-  config.lat_rad = o.lat_deg * kRadPerDeg;
-  config.lon_rad = o.lon_deg * kRadPerDeg;
+  config.lat_rad = site_options.site.lat_deg * kRadPerDeg;
+  config.lon_rad = site_options.site.lon_deg * kRadPerDeg;
   config.era_rad = o.era_deg * kRadPerDeg;
   config.max_stars = o.max_stars;
   config.mag_limit = o.mag_limit;

@@ -11,6 +11,7 @@
 #include "firmware/recorded_frame.hpp"
 #include "hil/real_sky.hpp"
 #include "sim/synthetic_frame.hpp"
+#include "tools/shared_options.hpp"
 #include "tools/subcommands.hpp"
 
 namespace dss::tools {
@@ -19,27 +20,37 @@ int run_record_frame(int argc, char** argv) {
   CLI::App app{"Write one recorded frame (tracker record + inclinometer reading) of a simulated site."};
   app.name("dss record-frame");
   std::string path;
-  double lat_deg = 43.6577, lon_deg = -79.3788, heading_deg = 30.0, beta_deg = 1.5, gamma_deg = -0.8;
-  double sigma_star_arcsec = 7.2, sigma_incl_arcsec = 3.6;
-  std::int64_t t_utc_us = 1'622'520'720'000'000;
+  double heading_deg = 30.0, beta_deg = 1.5, gamma_deg = -0.8;
+  std::int64_t t_utc_us = 0;
   int stars = 10;
-  std::uint64_t seed = 1;
+  std::uint64_t seed = defaults::kSeed;
+  std::string body;
   app.add_option("file", path, "output file")->required();
-  app.add_option("--lat-deg", lat_deg, "site geodetic latitude")->check(CLI::Range(-89.9, 89.9));
-  app.add_option("--lon-deg", lon_deg, "site east longitude")->check(CLI::Range(-180.0, 180.0));
+  SiteOptions site_options(app, SiteHeight::kOptional, SiteNeed::kDefaulted);
+  add_body_option(app, body);
   app.add_option("--heading-deg", heading_deg, "azimuth of the inclinometer x axis");
   app.add_option("--beta-deg", beta_deg, "inclinometer tilt beta")->check(CLI::Range(-45.0, 45.0));
   app.add_option("--gamma-deg", gamma_deg, "inclinometer tilt gamma")->check(CLI::Range(-45.0, 45.0));
-  app.add_option("--t-utc-us", t_utc_us, "exposure time, us since 1970 (UTC)");
+  Epoch epoch;
+  add_epoch_option(app, epoch);
+  app.add_option("--t-utc-us", t_utc_us, "the same as --epoch, in us since 1970 (UTC)")
+      ->excludes(epoch.option);
   app.add_option("--stars", stars, "stars in the frame (the brightest in the field)")->check(CLI::Range(3, 64));
-  app.add_option("--sigma-star-arcsec", sigma_star_arcsec, "star direction noise per axis")->check(CLI::Range(0.0, 3600.0));
-  app.add_option("--sigma-incl-arcsec", sigma_incl_arcsec, "inclinometer noise per axis")->check(CLI::Range(0.0, 3600.0));
-  app.add_option("--seed", seed, "random seed");
+  Noise noise;
+  add_noise_options(app, noise);
+  add_seed_option(app, seed);
   CLI11_PARSE(app, argc, argv);
+  std::string error;
+  if (!site_options.resolve(error)) {
+    std::fprintf(stderr, "dss record-frame: %s\n", error.c_str());
+    return 2;
+  }
+  if (app.count("--t-utc-us") == 0) t_utc_us = epoch.utc.t_utc_us;
+  const double sigma_star_arcsec = noise.sigma_star_arcsec, sigma_incl_arcsec = noise.sigma_incl_arcsec;
 
   sim::SyntheticScene scene;
-  scene.lat_rad = lat_deg * kRadPerDeg;
-  scene.lon_rad = lon_deg * kRadPerDeg;
+  scene.lat_rad = site_options.site.lat_deg * kRadPerDeg;
+  scene.lon_rad = site_options.site.lon_deg * kRadPerDeg;
   scene.heading_rad = heading_deg * kRadPerDeg;
   scene.beta_rad = beta_deg * kRadPerDeg;
   scene.gamma_rad = gamma_deg * kRadPerDeg;
@@ -49,7 +60,7 @@ int run_record_frame(int argc, char** argv) {
   sky.mag_limit = DSS_FIRMWARE_CATALOG_VMAX;
   sky.max_stars = stars;
   sky.sigma_star_rad = sigma_star_arcsec * kRadPerArcsec;
-  const auto seen = hil::observe_real_sky(sky, t_utc_us, scene.lat_rad, scene.lon_rad, 0.0, c_fs, rng);
+  const auto seen = hil::observe_real_sky(sky, t_utc_us, scene.lat_rad, scene.lon_rad, site_options.site.h_m, c_fs, rng);
   if (static_cast<int>(seen.size()) < stars) {
     std::fprintf(stderr, "dss record-frame: only %zu catalog stars in the field (asked for %d)\n",
                  seen.size(), stars);

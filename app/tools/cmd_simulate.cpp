@@ -21,6 +21,7 @@
 #include "sim/random.hpp"
 #include "sim/scene_simulator.hpp"
 #include "tools/progress_bar.hpp"
+#include "tools/shared_options.hpp"
 #include "tools/subcommands.hpp"
 
 namespace dss::tools {
@@ -77,18 +78,17 @@ int run_simulate(int argc, char** argv) {
   CLI::App app{"Simulate an observation log (DESIGN.md §4) and its truth file for a site, time "
                "span, frame rate and orientation plan."};
   app.name("dss simulate");
-  std::string log_path, truth_path, config_path, start = "2021-06-01T04:00:00Z", plan_name = "random";
-  double lat_deg = 43.7735, lon_deg = -79.5019, h_m = 200.0;
+  std::string log_path, truth_path, config_path, plan_name = "random", body;
   double duration_s = 60.0, rate_hz = 2.0;
   int orientations = 10, max_stars = 10;
   double tilt_sigma_deg = 2.0, tilt_deg = 0.0, jitter_deg = 0.0, mag_limit = 9.0;
   std::vector<double> headings_deg{0.0, 90.0, 180.0, 270.0};
-  std::optional<double> sigma_star_arcsec, sigma_incl_arcsec, pressure_hpa;
+  std::optional<double> pressure_hpa;
   double air_temp_c = 10.0, rh = 0.0, wavelength_um = 0.55;
   std::string refraction_model = "refco";
   double temp_c = 20.0, temp_drift_c_per_h = 0.0;
   bool random_cal = false, ids_only = false;
-  std::uint64_t seed = 1;
+  std::uint64_t seed = defaults::kSeed;
   sim::PinholeCamera camera;
   double pixel_um = camera.pixel_pitch_m * 1e6, focal_mm = camera.focal_length_m * 1e3;
 
@@ -96,11 +96,12 @@ int run_simulate(int argc, char** argv) {
   app.add_option("--truth", truth_path, "truth file to write (JSON)")->required();
   app.add_option("--config", config_path,
                  "configuration (DESIGN.md §4) the simulated sextant is to be correct for: its "
-                 "c_sa, calibration, eop, atmosphere and noise are used");
-  app.add_option("--lat-deg", lat_deg, "site geodetic latitude")->check(CLI::Range(-89.9, 89.9));
-  app.add_option("--lon-deg", lon_deg, "site east longitude")->check(CLI::Range(-180.0, 180.0));
-  app.add_option("--h-m", h_m, "site height above the ellipsoid")->check(CLI::Range(-500.0, 1e5));
-  app.add_option("--start", start, "UTC time stamp of the first frame (ISO 8601, Z)");
+                 "c_sa, calibration, eop, atmosphere and noise are used (its noise unless "
+                 "--sigma-star-arcsec / --sigma-incl-arcsec are given)");
+  SiteOptions site_options(app, SiteHeight::kOptional, SiteNeed::kDefaulted);
+  add_body_option(app, body);
+  Epoch epoch;
+  add_epoch_option(app, epoch, "--start");
   app.add_option("--duration-s", duration_s, "time span of the log")->check(CLI::Range(0.0, 1e7));
   app.add_option("--rate-hz", rate_hz, "frame rate")->check(CLI::Range(1e-4, 1000.0));
   app.add_option("--plan", plan_name,
@@ -124,12 +125,8 @@ int run_simulate(int argc, char** argv) {
   app.add_option("--height-px", camera.height_px, "detector height")->check(CLI::Range(16, 100000));
   app.add_option("--pixel-um", pixel_um, "pixel pitch")->check(CLI::Range(0.1, 100.0));
   app.add_option("--focal-mm", focal_mm, "focal length")->check(CLI::Range(1.0, 10000.0));
-  app.add_option("--sigma-star-arcsec", sigma_star_arcsec,
-                 "star direction noise per axis (default: config, else 7.2)")
-      ->check(CLI::Range(0.0, 3600.0));
-  app.add_option("--sigma-incl-arcsec", sigma_incl_arcsec,
-                 "inclinometer noise per axis on the raw angles (default: config, else 3.6)")
-      ->check(CLI::Range(0.0, 3600.0));
+  Noise noise;
+  add_noise_options(app, noise);
   app.add_option("--pressure-hpa", pressure_hpa,
                  "air pressure for refraction, 0 = none (default: config, else 0)")
       ->check(CLI::Range(0.0, 1200.0));
@@ -148,9 +145,16 @@ int run_simulate(int argc, char** argv) {
                "draw the calibration errors (seeded) instead of taking the config's");
   app.add_flag("--ids-only", ids_only,
                "write only star ids (the solver then looks stars up in the built-in catalog)");
-  app.add_option("--seed", seed, "random seed");
+  add_seed_option(app, seed);
   app.get_formatter()->column_width(32);
   CLI11_PARSE(app, argc, argv);
+  std::string error;
+  if (!site_options.resolve(error)) {
+    std::fprintf(stderr, "dss simulate: %s\n", error.c_str());
+    return 2;
+  }
+  const double lat_deg = site_options.site.lat_deg, lon_deg = site_options.site.lon_deg;
+  const double h_m = site_options.site.h_m;
 
   host::Config cfg;
   if (!config_path.empty()) {
@@ -160,12 +164,7 @@ int run_simulate(int argc, char** argv) {
       return 2;
     }
   }
-  astro::UtcTime t0;
-  if (!host::parse_iso8601_utc(start, t0)) {
-    std::fprintf(stderr, "dss simulate: --start '%s' is not an ISO 8601 UTC time (…Z)\n",
-                 start.c_str());
-    return 2;
-  }
+  const astro::UtcTime t0 = epoch.utc;
   if (plan_name == "headings" && (headings_deg.empty() || headings_deg.size() > 10000)) {
     std::fprintf(stderr, "dss simulate: --headings-deg needs 1 to 10000 values\n");
     return 2;
@@ -185,10 +184,11 @@ int run_simulate(int argc, char** argv) {
   scene.camera = camera;
   scene.mag_limit = mag_limit;
   scene.max_stars = max_stars;
-  scene.sigma_star_rad =
-      sigma_star_arcsec ? *sigma_star_arcsec * kRadPerArcsec : cfg.noise.sigma_star_rad;
-  scene.sigma_incl_rad =
-      sigma_incl_arcsec ? *sigma_incl_arcsec * kRadPerArcsec : cfg.noise.sigma_incl_rad;
+  // The configuration's noise unless given here (without --config it is the default noise).
+  scene.sigma_star_rad = noise.star->count() > 0 ? noise.sigma_star_arcsec * kRadPerArcsec
+                                                 : cfg.noise.sigma_star_rad;
+  scene.sigma_incl_rad = noise.incl->count() > 0 ? noise.sigma_incl_arcsec * kRadPerArcsec
+                                                 : cfg.noise.sigma_incl_rad;
   scene.atmosphere = cfg.atmosphere;
   if (pressure_hpa) {
     scene.atmosphere.pressure_hpa = *pressure_hpa;

@@ -15,6 +15,7 @@
 #include "host/leap_seconds_file.hpp"
 #include "host/observation_log.hpp"
 #include "host/solve_pipeline.hpp"
+#include "tools/shared_options.hpp"
 #include "tools/subcommands.hpp"
 
 namespace dss::tools {
@@ -68,10 +69,10 @@ int run_solve(int argc, char** argv) {
       "Solve an observation log (JSON Lines, DESIGN.md §4) for position; one fix line per solve "
       "on stdout, messages and a summary on stderr."};
   app.name("dss solve");
-  std::string config_path, log_path, nutation = "2000b", leap_seconds_path;
+  std::string config_path, log_path, nutation = "2000b", leap_seconds_path, body;
   int batch = 1;
   bool per_orientation = false, unit_norm = false, no_diurnal = false;
-  double fast_path_max_s = 60.0, height_m = 0.0, identify_tolerance_arcsec = 120.0;
+  double fast_path_max_s = 60.0, height_m = defaults::kSiteHeightM, identify_tolerance_arcsec = 120.0;
   app.add_option("--config", config_path,
                  "configuration JSON (DESIGN.md §4); every field optional, omitted = defaults");
   app.add_option("--log", log_path, "observation log, JSON Lines ('-' = stdin)")->required();
@@ -91,8 +92,8 @@ int run_solve(int argc, char** argv) {
                  "pooled frames within this many seconds of the first use the fast Earth "
                  "rotation (about the CIP); others get the full reduction")
       ->check(CLI::Range(0.0, 86400.0));
-  app.add_option("--height-m", height_m, "observer height above the ellipsoid (diurnal aberration)")
-      ->check(CLI::Range(-1000.0, 100000.0));
+  add_height_option(app, height_m);  // the observer's, for the diurnal aberration
+  add_body_option(app, body);
   app.add_option("--identify-tolerance-arcsec", identify_tolerance_arcsec,
                  "stars with neither ra/dec nor a catalog id are identified from q_si: nearest "
                  "catalog star (V <= 9) within this angle, magnitude-checked, ambiguous rejected")

@@ -7,6 +7,7 @@
 // S+ S_S C_SA), and R_gS = C_SA R_g C_SA^T = sigma_g^2 (I - g_S g_S^T) (eq. 47).
 // Projected onto the tangent plane (eq. 49-51) in local north/east, converted to metres with
 // the ellipsoid's radii of curvature, sigma_geo = sqrt(l1 + l2) (eq. 52).
+#include "core/defaults.hpp"
 #include "core/elevation_solver.hpp"
 #include "core/geodesy.hpp"
 #include "core/star_batch.hpp"
@@ -16,8 +17,8 @@
 namespace dss {
 
 struct NoiseModel {
-  double sigma_star_rad = 7.2 * kRadPerArcsec;  // per-axis star direction noise (sigma_s Delta / f)
-  double sigma_incl_rad = 3.6 * kRadPerArcsec;  // per-axis inclinometer noise sigma_g
+  double sigma_star_rad = defaults::kSigmaStarArcsec * kRadPerArcsec;  // per-axis star direction noise (sigma_s Delta / f)
+  double sigma_incl_rad = defaults::kSigmaInclArcsec * kRadPerArcsec;  // per-axis inclinometer noise sigma_g
 };
 
 struct FixCovariance {

@@ -13,6 +13,7 @@
 #include <span>
 #include <vector>
 
+#include "core/defaults.hpp"
 #include "core/star_batch.hpp"
 #include "core/status.hpp"
 #include "core/types.hpp"
@@ -42,8 +43,8 @@ struct OrientationSpec {
 };
 
 struct SweepConfig {
-  double lat_rad = 43.7735 * kRadPerDeg;   // geodetic site (default: York University, Toronto)
-  double lon_rad = -79.5019 * kRadPerDeg;
+  double lat_rad = defaults::kSiteLatDeg * kRadPerDeg;  // geodetic site
+  double lon_rad = defaults::kSiteLonDeg * kRadPerDeg;
   double era_rad = 0.0;  // Earth rotation angle: C_FI = R3(era) places the sky over the site
   Mat3 c_sa = Mat3::Identity();
   PinholeCamera camera;

@@ -14,6 +14,7 @@
 
 #include "astro/apparent_place.hpp"
 #include "astro/refraction.hpp"
+#include "core/defaults.hpp"
 #include "core/inclinometer_model.hpp"
 #include "core/status.hpp"
 #include "core/types.hpp"
@@ -32,9 +33,9 @@ struct SextantCalibration {
 };
 
 struct SceneConfig {
-  double lat_rad = 43.7735 * kRadPerDeg;  // geodetic site (WGS 84)
-  double lon_rad = -79.5019 * kRadPerDeg;
-  double h_m = 200.0;
+  double lat_rad = defaults::kSiteLatDeg * kRadPerDeg;  // geodetic site (WGS 84)
+  double lon_rad = defaults::kSiteLonDeg * kRadPerDeg;
+  double h_m = defaults::kSiteHeightM;
   Mat3 c_sa = Mat3::Identity();           // F_A -> F_S
   SextantCalibration calibration;         // the errors the firmware's calibration must undo
   PinholeCamera camera;

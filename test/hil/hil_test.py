@@ -35,7 +35,8 @@ def check(cond, what):
 
 def nominal(dss, host):
     frames = 24 if host else 64  # the host build: a shorter smoke run of the same checks
-    args = ["--frames", str(frames), "--seed", "3", "--quiet-status"] + (["--host"] if host else [])
+    # --random-site: the site drawn from the seed, so each seed checks another latitude.
+    args = ["--frames", str(frames), "--seed", "3", "--random-site", "--quiet-status"] + (["--host"] if host else [])
     rc, lines, _ = run(dss, args, 200)
     check(rc == 0, "dss hil ran to the end")
     fixes = [l for l in lines if l["type"] == "fix"]
@@ -64,7 +65,7 @@ def nominal(dss, host):
 
 
 def faults(dss):
-    args = ["--frames", "80", "--seed", "5",
+    args = ["--frames", "80", "--seed", "5", "--random-site",
             "--tracker-drop", "0.0005", "--tracker-flip", "0.0005",
             "--incl-drop", "0.001", "--incl-flip", "0.001", "--link-flip", "0.0005",
             "--unplug-incl-at-s", "12", "--unplug-s", "5",

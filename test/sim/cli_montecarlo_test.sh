@@ -38,7 +38,9 @@ rm -f "$work/fig7.csv"
 ! "$dss" montecarlo --figure 7 --out "$work" --noise-min-m 10 --noise-max-m 5 2>/dev/null ||
   fail "inverted range accepted"
 [[ ! -e "$work/fig7.csv" ]] || fail "a refused run wrote fig7.csv"
-"$dss" montecarlo --help | grep -q -- "--figure" || fail "--help lacks --figure"
+# (the help goes to a file first: grep -q closing the pipe early would kill dss with SIGPIPE)
+"$dss" montecarlo --help > "$work/help.txt" || fail "--help failed"
+grep -q -- "--figure" "$work/help.txt" || fail "--help lacks --figure"
 
 "$dss" montecarlo --figure 7 --quick --out "$work" 2>/dev/null
 /usr/bin/python3 "$src/scripts/plot-montecarlo" "$work" --dpi 40 >/dev/null

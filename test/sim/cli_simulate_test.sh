@@ -131,5 +131,7 @@ rm -f "$work/x.jsonl" "$work/x.json"
 ! "$dss" simulate --log "$work/x.jsonl" --truth "$work/x.json" --plan strapdown \
   --duration-s 2 2>/dev/null || fail "too short a span for the plan accepted"
 [[ ! -e "$work/x.jsonl" && ! -e "$work/x.json" ]] || fail "a refused run wrote output"
-"$dss" simulate --help | grep -q -- "--plan" || fail "--help lacks --plan"
+# (the help goes to a file first: grep -q closing the pipe early would kill dss with SIGPIPE)
+"$dss" simulate --help > "$work/help.txt" || fail "--help failed"
+grep -q -- "--plan" "$work/help.txt" || fail "--help lacks --plan"
 echo "cli_simulate_test: ok"
