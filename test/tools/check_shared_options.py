@@ -3,8 +3,9 @@
 Runs `dss --help` for the list of subcommands, then `dss <cmd> --help` for each, and compares the
 help entry of every shared option across the subcommands that take it: its type and range, its
 default and its description must be identical (the option's other names, what it excludes and
-whether it is required may differ; a command where the value is required shows no default, and
-every default shown must be the same). Also: a subcommand taking part of the site takes --lat-deg,
+whether it is required may differ). Every command shows the same default, except where the value
+has none: --site (another spelling of the site options) and the site of `dss calibrate` (a
+surveyed site, required), listed in NO_DEFAULT. Also: a subcommand taking part of the site takes --lat-deg,
 --lon-deg and --site, and one taking one noise option takes both.
 Usage: check_shared_options.py DSS   (exit 1 naming each disagreement)
 """
@@ -14,6 +15,8 @@ import sys
 
 SHARED = ["--lat-deg", "--lon-deg", "--h-m", "--site", "--sigma-star-arcsec", "--sigma-incl-arcsec",
           "--seed", "--body", "--epoch"]
+NO_DEFAULT = {("calibrate", "--lat-deg"), ("calibrate", "--lon-deg"), ("calibrate", "--h-m")} | {
+    (cmd, "--site") for cmd in ("calibrate", "hil", "montecarlo", "record-frame", "simulate")}
 TOGETHER = [("--lat-deg", "--lon-deg", "--site"), ("--sigma-star-arcsec", "--sigma-incl-arcsec")]
 
 
@@ -90,6 +93,10 @@ def main():
             variants.setdefault(described, []).append(cmd)
             if default is not None:
                 defaults.setdefault(default, []).append(cmd)
+            elif (cmd, option) not in NO_DEFAULT:
+                failures.append(f"{option}: dss {cmd} shows no default")
+            if default is not None and (cmd, option) in NO_DEFAULT:
+                failures.append(f"{option}: dss {cmd} shows a default for a required value")
         if len(defaults) > 1:
             failures.append(f"{option} has different defaults: " + "; ".join(
                 f"{', '.join(cmds)}: {d}" for d, cmds in defaults.items()))
