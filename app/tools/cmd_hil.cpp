@@ -312,7 +312,7 @@ int run_hil(int argc, char** argv) {
     stop_child(child);
     return 1;
   }
-  const Truth truth{o.lat_deg, o.lon_deg, 0.0};
+  const Truth truth{o.lat_deg, o.lon_deg, o.h_m};
   LiveOutput out(stdout, "dss hil", {.json = o.json, .quiet_status = o.quiet_status});
   FixSummary summary;
   // Settings read-backs wanted and seen: one after the configuration, one after the corrupted
