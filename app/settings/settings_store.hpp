@@ -5,10 +5,9 @@
 // every older layout, the groups it lacks at their defaults (the migration: the next save
 // stores the current layout); a newer layout than this firmware knows counts as corrupt.
 // save() always writes the slot NOT in use, with the next sequence number, and only then
-// switches to it; so a power cut during a write tears at
-// most the slot being written, and load() falls back to the other (older, intact) one. Loaded
-// settings are range-checked like commands: a record that passes its CRC but holds a value out
-// of range is refused too. Sequence numbers compare with serial-number arithmetic (wrap-safe).
+// switches to it; so a power cut during a write tears at most the slot being written, and
+// load() falls back to the other (older, intact) one. Loaded settings are range-checked like
+// commands: a record that passes its CRC but holds a value out of range is refused too. Sequence numbers compare with serial-number arithmetic (wrap-safe).
 #include <cstddef>
 #include <cstdint>
 #include <span>
