@@ -4,6 +4,7 @@
 // `dss decode --nmea`; it writes into a caller's buffer, allocates nothing and never uses printf.
 #include <cstddef>
 #include <cstdint>
+#include <string_view>
 
 #include "protocol/messages.hpp"
 #include "protocol/settings.hpp"
@@ -26,6 +27,9 @@ inline constexpr std::size_t kMaxSentenceChars = 82;
 // HDOP = sigma_geo / kUereM (sigma_geo = DRMS = HDOP * UERE): 9.5 m is the 1-sigma equivalent of
 // gpsd's 19 m (95 %) no-DGPS UERE, so gpsd's eph (HDOP * 19 m) comes out as 2 sigma_geo.
 inline constexpr double kUereM = 9.5;
+
+// NMEA is a terrestrial format (WGS 84, Earth's geoid): refused on any other body.
+constexpr bool allowed_on(std::string_view body) { return body == "earth"; }
 
 // A fix reports a position when it is valid and neither stale nor moving (FIX flags).
 bool reports_position(const FixMessage& fix);

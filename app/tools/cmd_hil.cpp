@@ -35,6 +35,7 @@
 #include "host/frame_json.hpp"
 #include "protocol/commands.hpp"
 #include "protocol/frame.hpp"
+#include "protocol/nmea.hpp"
 #include "tools/fix_plot.hpp"
 #include "tools/fix_truth.hpp"
 #include "tools/interrupt.hpp"
@@ -235,6 +236,10 @@ int run_hil(int argc, char** argv) {
 
   // The links: we listen, the firmware connects.
   const bool want_nmea = !o.nmea_path.empty();
+  if (want_nmea && !protocol::nmea::allowed_on(o.body)) {
+    std::fprintf(stderr, "dss hil: --nmea: NMEA 0183 is a terrestrial format, refused on %s\n", o.body.c_str());
+    return 2;
+  }
   hal::posix::TcpServerPort link, tracker_port, incl_port, nmea_port;
   if (link.listen(0) != hal::IoStatus::kOk || tracker_port.listen(0) != hal::IoStatus::kOk ||
       incl_port.listen(0) != hal::IoStatus::kOk || (want_nmea && nmea_port.listen(0) != hal::IoStatus::kOk)) {

@@ -255,3 +255,10 @@ TEST(Nmea, HdopRule) {
   EXPECT_DOUBLE_EQ(hdop_from_sigma_geo(0.0), 0.01);
   EXPECT_DOUBLE_EQ(hdop_from_sigma_geo(1e9), 99.99);
 }
+
+TEST(Nmea, RefusedOffEarth) {
+  EXPECT_TRUE(allowed_on("earth"));
+  EXPECT_FALSE(allowed_on("moon"));
+  EXPECT_FALSE(allowed_on("mars"));
+  EXPECT_FALSE(allowed_on(""));
+}
