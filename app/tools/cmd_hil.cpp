@@ -195,7 +195,7 @@ int run_hil(int argc, char** argv) {
   FixPlot plot(o.plot_path);
   if (std::string why; plot.wanted() && !plot.check(why)) {
     std::fprintf(stderr, "dss hil: %s\n", why.c_str());
-    return 1;
+    return 2;
   }
 
   // The scene.
