@@ -196,6 +196,10 @@ nlohmann::ordered_json settings_to_json(const protocol::Settings& s) {
                  {"motion_incl_sigma_arcsec", s.limits.motion_incl_sigma_arcsec},
                  {"motion_rate_deg_s", s.limits.motion_rate_deg_s},
                  {"settle_ms", s.limits.settle_ms}};
+  j["nmea"] = {{"enabled", s.nmea.enabled != 0},
+               {"talker", std::string{static_cast<char>(s.nmea.talker[0]), static_cast<char>(s.nmea.talker[1])}},
+               {"sentences", s.nmea.sentences},
+               {"every_nth", s.nmea.every_nth}};
   return j;
 }
 
@@ -231,10 +235,13 @@ void FrameStreamDecoder::handle(const protocol::Frame& f) {
       FixMessage m;
       if (!decode_fix(f.payload, f.payload_size, m)) return bad("FIX");
       ++counts_.fixes;
+      FixMessage shown = m;
       if (const char* why = implausible_fix(m)) {
         ++counts_.implausible_fixes;
         if (on_error_) on_error_(offset_, why);
+        shown.flags = static_cast<std::uint16_t>(shown.flags & ~kFixValid);
       }
+      if (on_fix) on_fix(shown);
       on_line_(fix_to_json(m, f.sequence));
       return;
     }
