@@ -22,9 +22,8 @@ if(EXISTS ${DSS_TEST_PYTHON})
   set_tests_properties(tools.plot_fixes PROPERTIES TIMEOUT 120 LABELS "tools"
     PASS_REGULAR_EXPRESSION "plot-fixes: passed")
 endif()
-# The dss tool's shared options (app/tools/shared_options.hpp): the parsers as a unit test, and
-# every subcommand's --help compared option by option.
-
+# The dss tool's shared options (app/tools/shared_options.hpp): every subcommand's --help
+# compared option by option (the parsers' unit tests, SharedOptions.*, are in dss_tools_tests).
 add_test(NAME cli.shared_options_agree
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_shared_options.py $<TARGET_FILE:dss>)
 set_tests_properties(cli.shared_options_agree PROPERTIES LABELS unit TIMEOUT 60)
