@@ -1,6 +1,7 @@
 # The allocation-free core (firmware path): fixed-size Eigen, no I/O, no heap, no exceptions.
 add_library(dss_core STATIC
   core/checked_inverse.cpp
+  core/chi_square.cpp
   core/covariance.cpp
   core/elevation_solver.cpp
   core/frames.cpp
@@ -61,3 +62,12 @@ if(NOT DSS_TARGET_MCU)
   add_library(dss_sim_scene STATIC sim/scene_simulator.cpp)
   target_link_libraries(dss_sim_scene PUBLIC dss_sim_catalog dss_astro PRIVATE dss_warnings)
 endif()
+
+# The fix pipeline (firmware path, shared by the firmware and the host tools): calibration,
+# astronomy, the frame checks and integrity test, pooled sums, solve, covariance, protection level.
+add_library(dss_fix STATIC
+  fix/fix_pipeline.cpp
+  fix/integrity.cpp
+)
+target_include_directories(dss_fix PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dss_fix PUBLIC dss_core dss_astro PRIVATE dss_warnings dss_firmware_codegen)

@@ -1,20 +1,13 @@
 #pragma once
-// From one paired measurement (a tracker result and the inclinometer sample nearest in time) to
-// a FIX: calibration of the inclinometer (eq. 56, 7, 53, 6), C_SA, the catalog stars' apparent
-// places at the stamped time + δt (full reduction, then the Earth-rotation fast path for nearby
-// epochs), refraction removed about the measured vertical, the solve (eq. 25 or 17-22), outlier
-// rejection (residual against its predicted noise, worst star first, re-solve), the covariance
-// (eq. 46-52), the deflection of the vertical and δφ; optional pooling of N frames (disjoint
-// blocks or a sliding window). Allocation-free, bounded work per frame.
-#include <array>
+// The firmware's side of the fix pipeline (lib/fix/fix_pipeline.hpp, the same code `dss solve`
+// runs): the settings in use become the pipeline's configuration, each tracker result is looked
+// up in the on-board catalog and fed to it with the paired inclinometer sample, and the pool
+// policy (disjoint blocks of N frames or a sliding window of N; every frame alone while moving)
+// decides when a FIX is due. A FIX comes with its INTEGRITY message (docs/integrity.md).
+// Allocation-free, bounded work per frame.
 #include <cstdint>
 
-#include "astro/apparent_place.hpp"
-#include "astro/refraction.hpp"
-#include "core/covariance.hpp"
-#include "core/elevation_solver.hpp"
-#include "core/inclinometer_model.hpp"
-#include "core/star_batch.hpp"
+#include "fix/fix_pipeline.hpp"
 #include "protocol/messages.hpp"
 #include "protocol/settings.hpp"
 #include "st16rt/st16rt_result.hpp"
@@ -37,8 +30,9 @@ struct FrameConditions {
 struct FixEngineCounters {
   std::uint32_t frames = 0;
   std::uint32_t stars_unidentified = 0;  // ids not in the onboard catalog
-  std::uint32_t outliers_rejected = 0;
+  std::uint32_t outliers_rejected = 0;   // stars excluded by the integrity test
   std::uint32_t solve_failures = 0;
+  std::uint32_t integrity_failures = 0;  // FIX sent with flag bit 6
   std::uint32_t astro_full = 0;          // full reductions of the astronomy
   std::uint32_t astro_fast = 0;          // fast-path advances
   Status last_solve_status = Status::kOk;
@@ -49,9 +43,14 @@ struct FixEngineCounters {
 inline constexpr double kIllConditionedWarning = 1e5;
 // Epochs within this of the last full reduction use the fast path.
 inline constexpr double kFastPathMaxS = 60.0;
-// At most this many stars are rejected per fix, and never below this many stars left.
-inline constexpr int kMaxRejections = 3;
-inline constexpr int kMinStarsAfterRejection = 5;
+
+// The pipeline's configuration from the settings in use (the host builds the same from a
+// configuration file: host/pipeline_config.hpp).
+fix::PipelineConfig pipeline_config(const protocol::Settings& s);
+
+// The FIX and INTEGRITY messages of a pipeline fix (fix_sequence left 0 for the sender).
+void fix_messages(const fix::Fix& f, std::uint16_t condition_flags, protocol::FixMessage& fix,
+                  protocol::IntegrityMessage& integrity);
 
 class FixEngine {
  public:
@@ -59,50 +58,31 @@ class FixEngine {
   void configure(const protocol::Settings& s);
 
   // Adds one frame. Returns true when a FIX is ready in `out` (every frame without pooling; with
-  // pooling when the block is full or, sliding, once N frames are in the window). A frame that
-  // cannot be used gives an invalid FIX at once (and clears the pool).
+  // pooling when the block is complete or, sliding, once N frames are in the window). A frame
+  // refused by its checks stays out of the pool; alone or in a sliding window it gives an
+  // invalid FIX at once.
   bool add_frame(const st16rt::TrackerResult& tracker, const InclinometerSample& incl,
                  const FrameConditions& cond, protocol::FixMessage& out);
+  // The INTEGRITY message of the FIX add_frame returned last.
+  const protocol::IntegrityMessage& last_integrity() const { return integrity_; }
 
-  void reset_pool() { pool_count_ = 0; pool_head_ = 0; }
+  void reset_pool() { pipeline_.reset_pool(); pool_stale_ = false; }
   const FixEngineCounters& counters() const { return counters_; }
-  // The last valid fix (the observer position used for the diurnal aberration).
-  bool has_position() const { return has_position_; }
+  // The observer position used for the diurnal aberration is known.
+  bool has_position() const { return pipeline_.has_observer(); }
 
  private:
-  struct PooledFrame {
-    std::int64_t t_utc_us = 0;
-    int n_stars = 0;
-    Vec3 g_s = Vec3::Zero();
-    bool stale = false;
-  };
-
-  bool prepare_astronomy(std::int64_t t_eval_us);
-  int fill_frame(const st16rt::TrackerResult& tracker, int slot, const Vec3& g_s);
-  bool solve_pool(protocol::FixMessage& out, std::uint16_t flags);
-  int build_batch(const std::array<bool, kMaxStars>& use);
+  void feed(const st16rt::TrackerResult& tracker, const InclinometerSample& incl, int pool_frames,
+            fix::FrameOutcome& outcome);
+  bool emit(const fix::Fix& f, std::uint16_t flags, protocol::FixMessage& out);
 
   protocol::Settings settings_{};
-  InclinometerCalibration incl_cal_{};
-  Mat3 c_sa_ = Mat3::Identity();
-  NoiseModel noise_{};
-  astro::EarthOrientationParams eop_{};
-  astro::Atmosphere atmosphere_{};
-  astro::ApparentPlace apparent_;
-  bool astro_valid_ = false;
-  std::int64_t astro_full_t_us_ = 0;   // epoch of the last full reduction
-  std::int64_t astro_now_t_us_ = 0;    // epoch the context is at now
-  double approx_lat_rad_ = 0.0, approx_lon_rad_ = 0.0;
-  bool has_position_ = false;
-
-  int per_frame_ = kMaxStars;   // star rows per pooled frame
-  int pool_size_ = 1;           // N
+  fix::FixPipeline pipeline_;
+  int pool_size_ = 1;
   bool sliding_ = false;
-  int pool_count_ = 0, pool_head_ = 0;
-  std::array<PooledFrame, kMaxFrames> frames_{};
-  std::array<Vec3, kMaxStars> star_f_{};  // rows [slot * per_frame_, ...)
-  std::array<Vec3, kMaxStars> star_s_{};
-  StarBatch batch_;
+  bool pool_stale_ = false;
+  int frames_since_stale_ = 1 << 20;
+  protocol::IntegrityMessage integrity_{};
   FixEngineCounters counters_;
 };
 

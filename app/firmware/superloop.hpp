@@ -190,17 +190,28 @@ class Superloop {
     }
     if (engine_.add_frame(r, sample, cond, fix)) {
       if (!(fix.flags & kFixValid)) note_error(ErrorSource::kSolver, static_cast<std::uint8_t>(engine_.counters().last_solve_status));
-      send_fix(fix);
+      const std::uint16_t fix_sequence = tx_seq_;
+      if (send_fix(fix)) send_integrity(fix_sequence);
     }
   }
 
-  void send_fix(const protocol::FixMessage& fix) {
+  // The INTEGRITY message naming the FIX just sent by its sequence number.
+  void send_integrity(std::uint16_t fix_sequence) {
+    protocol::IntegrityMessage m = engine_.last_integrity();
+    m.fix_sequence = fix_sequence;
+    std::uint8_t p[protocol::kIntegrityPayloadSize];
+    const std::size_t n = protocol::encode_integrity(m, p, sizeof p);
+    send_frame(protocol::kMsgIntegrity, p, n);
+  }
+
+  bool send_fix(const protocol::FixMessage& fix) {
     std::uint8_t p[protocol::kFixPayloadSize];
     const std::size_t n = protocol::encode_fix(fix, p, sizeof p);
-    if (!send_frame(protocol::kMsgFix, p, n)) return;
+    if (!send_frame(protocol::kMsgFix, p, n)) return false;
     ++counters_.fixes_sent;
     if (!(fix.flags & protocol::kFixValid)) ++counters_.fixes_invalid;
     if (fix.flags & protocol::kFixStale) ++counters_.fixes_stale;
+    return true;
   }
 
   bool send_frame(std::uint8_t id, const std::uint8_t* payload, std::size_t n) {

@@ -1,6 +1,8 @@
 #include "host/config.hpp"
 
+#include <cmath>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "host/calibration_settings.hpp"
@@ -12,6 +14,64 @@ namespace {
 
 using nlohmann::json;
 namespace jf = json_fields;
+
+// "integrity" and noise.sigma_floor_arcsec: the firmware's field list (protocol/settings.hpp)
+// walked with the file's names, each value range-checked as SET_INTEGRITY would.
+class IntegrityFields {
+ public:
+  IntegrityFields(const json* integrity, const json* noise, std::string& err)
+      : integrity_(integrity), noise_(noise), err_(err) {}
+  void f64(double& x, double lo, double hi) { take(x, lo, hi, false); }
+  void u8(std::uint8_t& x, std::uint8_t lo, std::uint8_t hi) {
+    double v = x;
+    if (take(v, lo, hi, true)) x = static_cast<std::uint8_t>(v);
+  }
+  void u32(std::uint32_t&, std::uint32_t, std::uint32_t) { ++index_; }
+  bool ok() const { return ok_; }
+
+ private:
+  bool take(double& x, double lo, double hi, bool integer) {
+    static constexpr const char* kNames[] = {"p_false_alarm", "integrity_risk", "p_fault_per_star",
+                                             "max_excluded", "sigma_floor_arcsec", "incl_temp_min_c",
+                                             "incl_temp_max_c", "incl_frozen_frames"};
+    const int i = index_++;
+    const bool in_noise = i == 4;
+    const json* obj = in_noise ? noise_ : integrity_;
+    const std::string path = in_noise ? "noise." : "integrity.";
+    if (!ok_ || !obj || i >= 8) return false;
+    std::optional<double> v;
+    if (!jf::number(*obj, kNames[i], path, v, err_)) return ok_ = false;
+    if (!v) return false;
+    if (!(*v >= lo && *v <= hi) || (integer && *v != std::floor(*v))) {
+      err_ = path + kNames[i] + " = " + std::to_string(*v) + " is outside [" + std::to_string(lo) +
+             ", " + std::to_string(hi) + "]" + (integer ? " or not an integer" : "");
+      return ok_ = false;
+    }
+    x = *v;
+    return true;
+  }
+  const json* integrity_;
+  const json* noise_;
+  std::string& err_;
+  int index_ = 0;
+  bool ok_ = true;
+};
+
+bool parse_integrity(const json& root, Config& c, std::string& err) {
+  const json* integrity = nullptr;
+  const json* noise = nullptr;
+  if (!jf::object(root, "integrity", "", integrity, err) || !jf::object(root, "noise", "", noise, err))
+    return false;
+  IntegrityFields fields(integrity, noise, err);
+  protocol::visit_fields(c.integrity, fields);
+  if (!fields.ok()) return false;
+  if (!(c.integrity.incl_temp_min_c < c.integrity.incl_temp_max_c)) {
+    err = "integrity.incl_temp_min_c must be below incl_temp_max_c";
+    return false;
+  }
+  c.noise.sigma_floor_rad = c.integrity.sigma_floor_arcsec * kRadPerArcsec;
+  return true;
+}
 
 bool parse_object(const json& root, Config& c, std::string& err) {
   double m[9];
@@ -135,7 +195,7 @@ bool parse_object(const json& root, Config& c, std::string& err) {
     }
     c.body = "earth";
   }
-  return true;
+  return parse_integrity(root, c, err);
 }
 
 }  // namespace

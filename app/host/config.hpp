@@ -10,6 +10,7 @@
 #include "core/covariance.hpp"
 #include "core/inclinometer_model.hpp"
 #include "core/types.hpp"
+#include "protocol/settings.hpp"
 
 namespace dss::host {
 
@@ -22,7 +23,10 @@ struct Config {
   double dphi_rad = 0.0;         // calibration latitude bias (reported = solved + dphi)
   astro::EarthOrientationParams eop;
   astro::Atmosphere atmosphere;
-  NoiseModel noise;              // sigma_star / sigma_incl (arcsec in the file)
+  NoiseModel noise;              // sigma_star / sigma_incl / sigma_floor (arcsec in the file)
+  // "integrity" (docs/integrity.md) with the firmware's field list and ranges; its
+  // sigma_floor_arcsec is the file's noise.sigma_floor_arcsec (also in `noise`).
+  protocol::IntegritySettings integrity;
   std::string body = "earth";
 };
 

@@ -8,6 +8,10 @@ nlohmann::ordered_json to_json(const FixRecord& f) {
   if (!f.valid) {
     j["valid"] = false;
     j["error"] = f.error;
+    if (!f.integrity.empty()) {
+      j["integrity"] = f.integrity;
+      j["n_excluded"] = f.n_excluded;
+    }
     return j;
   }
   j["lat_deg"] = f.lat_deg;
@@ -19,6 +23,10 @@ nlohmann::ordered_json to_json(const FixRecord& f) {
   j["n_stars"] = f.n_stars;
   j["n_frames"] = f.n_frames;
   j["rms_residual_arcsec"] = f.rms_residual_arcsec;
+  j["n_excluded"] = f.n_excluded;
+  if (f.protection_level_m) j["protection_level_m"] = *f.protection_level_m;
+  else j["protection_level_m"] = nullptr;
+  j["integrity"] = f.integrity.empty() ? "unavailable" : f.integrity;
   j["valid"] = true;
   return j;
 }

@@ -19,6 +19,11 @@ struct FixRecord {
   int n_stars = 0;
   int n_frames = 0;
   double rms_residual_arcsec = 0.0;
+  // Integrity (docs/integrity.md): "ok", "excluded", "unavailable" or the reason it failed;
+  // empty when the fix never reached the test (then not written).
+  std::string integrity;
+  int n_excluded = 0;
+  std::optional<double> protection_level_m;  // absent when integrity is unavailable
 };
 
 nlohmann::ordered_json to_json(const FixRecord& fix);

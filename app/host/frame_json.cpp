@@ -1,5 +1,7 @@
 #include "host/frame_json.hpp"
 
+#include "fix/integrity.hpp"
+
 #include <array>
 #include <cinttypes>
 #include <cmath>
@@ -30,6 +32,7 @@ void civil_from_days(std::int64_t z, int& y, unsigned& m, unsigned& d) {
 }
 
 std::string fix_error(const protocol::FixMessage& m) {
+  if (m.flags & protocol::kFixIntegrityFailed) return "integrity test failed";
   if (m.flags & protocol::kFixIllConditioned) return "ill-conditioned star geometry";
   if (m.n_stars < 3) return "fewer than 3 stars";
   if (m.flags & protocol::kFixStale) return "stale sensor data";
@@ -116,6 +119,10 @@ nlohmann::ordered_json fix_to_json(const protocol::FixMessage& m, std::uint16_t 
   nlohmann::ordered_json j;
   j["type"] = "fix";
   j.update(to_json(r));
+  // The integrity fields come with the INTEGRITY message (merge_integrity).
+  j.erase("integrity");
+  j.erase("n_excluded");
+  j.erase("protection_level_m");
   j["seq"] = sequence;
   j["flags"] = m.flags;
   j["outliers_rejected"] = (m.flags & protocol::kFixOutliersRejected) != 0;
@@ -123,8 +130,18 @@ nlohmann::ordered_json fix_to_json(const protocol::FixMessage& m, std::uint16_t 
   j["ill_conditioned"] = (m.flags & protocol::kFixIllConditioned) != 0;
   j["stale"] = (m.flags & protocol::kFixStale) != 0;
   j["moving"] = (m.flags & protocol::kFixMoving) != 0;
+  j["integrity_failed"] = (m.flags & protocol::kFixIntegrityFailed) != 0;
   if (!r.valid) j["n_stars"] = m.n_stars;
   return j;
+}
+
+void merge_integrity(nlohmann::ordered_json& j, const protocol::IntegrityMessage& m) {
+  const auto state = static_cast<fix::Integrity>(m.state);
+  j["integrity"] = m.state < fix::kIntegrityCount ? fix::to_string(state) : "unknown";
+  j["n_excluded"] = m.n_excluded;
+  j["n_stars"] = m.n_stars;  // the true count (FIX n_stars clamps at 255)
+  if (m.flags & protocol::kIntegrityPlAvailable) j["protection_level_m"] = m.protection_level_m;
+  else j["protection_level_m"] = nullptr;
 }
 
 nlohmann::ordered_json status_to_json(const protocol::StatusMessage& m, std::uint16_t sequence) {
@@ -196,6 +213,15 @@ nlohmann::ordered_json settings_to_json(const protocol::Settings& s) {
                  {"motion_incl_sigma_arcsec", s.limits.motion_incl_sigma_arcsec},
                  {"motion_rate_deg_s", s.limits.motion_rate_deg_s},
                  {"settle_ms", s.limits.settle_ms}};
+  const auto& in = s.integrity;
+  j["noise"]["sigma_floor_arcsec"] = in.sigma_floor_arcsec;
+  j["integrity"] = {{"p_false_alarm", in.p_false_alarm},
+                    {"integrity_risk", in.integrity_risk},
+                    {"p_fault_per_star", in.p_fault_per_star},
+                    {"max_excluded", in.max_excluded},
+                    {"incl_temp_min_c", in.incl_temp_min_c},
+                    {"incl_temp_max_c", in.incl_temp_max_c},
+                    {"incl_frozen_frames", in.incl_frozen_frames}};
   return j;
 }
 
@@ -211,7 +237,14 @@ void FrameStreamDecoder::push(const std::uint8_t* data, std::size_t n) {
   }
 }
 
+void FrameStreamDecoder::flush_fix() {
+  if (!pending_fix_) return;
+  on_line_(*pending_fix_);
+  pending_fix_.reset();
+}
+
 void FrameStreamDecoder::finish() {
+  flush_fix();
   if (since_delimiter_ == 0) return;
   ++counts_.unterminated;
   if (on_error_)
@@ -222,6 +255,28 @@ void FrameStreamDecoder::finish() {
 
 void FrameStreamDecoder::handle(const protocol::Frame& f) {
   using namespace protocol;
+  // A FIX waits for the INTEGRITY message that names it (sent right after it).
+  if (f.message_id == kMsgIntegrity) {
+    IntegrityMessage m;
+    if (!decode_integrity(f.payload, f.payload_size, m)) {
+      flush_fix();
+      ++counts_.bad_payloads;
+      if (on_error_) on_error_(offset_, "bad INTEGRITY payload");
+      return;
+    }
+    ++counts_.integrity;
+    if (pending_fix_ && pending_seq_ == m.fix_sequence) {
+      merge_integrity(*pending_fix_, m);
+      flush_fix();
+      return;
+    }
+    flush_fix();
+    nlohmann::ordered_json j{{"type", "integrity"}, {"seq", f.sequence}, {"fix_seq", m.fix_sequence}};
+    merge_integrity(j, m);
+    on_line_(j);
+    return;
+  }
+  flush_fix();
   auto bad = [&](const char* what) {
     ++counts_.bad_payloads;
     if (on_error_) on_error_(offset_, std::string("bad ") + what + " payload");
@@ -235,7 +290,8 @@ void FrameStreamDecoder::handle(const protocol::Frame& f) {
         ++counts_.implausible_fixes;
         if (on_error_) on_error_(offset_, why);
       }
-      on_line_(fix_to_json(m, f.sequence));
+      pending_fix_ = fix_to_json(m, f.sequence);
+      pending_seq_ = f.sequence;
       return;
     }
     case kMsgStatus: {

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -25,11 +26,14 @@ std::string format_utc_us(std::int64_t t_utc_us);
 const char* implausible_fix(const protocol::FixMessage& m);
 
 nlohmann::ordered_json fix_to_json(const protocol::FixMessage& m, std::uint16_t sequence);
+// Adds an INTEGRITY message's fields ("integrity", "n_excluded", "protection_level_m", the true
+// "n_stars") to the fix line it names.
+void merge_integrity(nlohmann::ordered_json& j, const protocol::IntegrityMessage& m);
 nlohmann::ordered_json status_to_json(const protocol::StatusMessage& m, std::uint16_t sequence);
 nlohmann::ordered_json settings_to_json(const protocol::Settings& s);
 
 struct DecodeCounts {
-  std::uint64_t fixes = 0, statuses = 0, acks = 0, naks = 0, settings = 0;
+  std::uint64_t fixes = 0, statuses = 0, acks = 0, naks = 0, settings = 0, integrity = 0;
   std::uint64_t unknown_ids = 0;    // good frames whose id this decoder does not know (skipped)
   std::uint64_t bad_payloads = 0;   // good frames of a known id with a payload of the wrong size
   std::uint64_t implausible_fixes = 0;  // FIX frames flagged valid whose values cannot be (shown invalid)
@@ -56,6 +60,9 @@ class FrameStreamDecoder {
 
  private:
   void handle(const protocol::Frame& f);
+  void flush_fix();
+  std::optional<nlohmann::ordered_json> pending_fix_;  // waits for its INTEGRITY message
+  std::uint16_t pending_seq_ = 0;
   protocol::FrameReceiver rx_;
   LineFn on_line_;
   ErrorFn on_error_;

@@ -1,10 +1,9 @@
 #pragma once
-// From log frames and the configuration to a fix (host side):
-//   measured apparent vectors -> refraction removed about the measured vertical
-//   -> s~_S; catalog (or record) stars -> ApparentPlace at t_stamped + dt -> s_F;
-//   inclinometer reading -> calibration (gravity_a_from_reading) -> C_SA -> g~_S;
-//   solve + covariance; diurnal aberration iterated once with the solved position;
-//   then the deflection of the vertical (astronomic -> geodetic) and the latitude bias dphi.
+// From log frames and the configuration to a fix (host side): the frames are fed to the fix
+// pipeline the firmware runs (lib/fix/fix_pipeline.hpp); what the host adds plugs into it: the
+// star lookup (records with ra/dec, the host catalog by id, identification from q_si at the
+// apparent place), the 2000A nutation, the leap-second table, frames of any number, and the
+// heading from q_si.
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -12,9 +11,7 @@
 #include <string>
 
 #include "astro/apparent_place.hpp"
-#include "core/covariance.hpp"
-#include "core/elevation_solver.hpp"
-#include "core/star_batch.hpp"
+#include "fix/fix_pipeline.hpp"
 #include "host/config.hpp"
 #include "host/fix_record.hpp"
 #include "host/observation_log.hpp"
@@ -25,21 +22,18 @@ namespace dss::host {
 // Returns the catalog place, or nullopt when the star cannot be identified.
 struct StarLookupQuery {
   const StarRecord* record = nullptr;
-  std::optional<Vec3> s_inertial_approx;  // C_SI^T v_s when q_si is given
+  // C_SI^T s~_S with refraction and aberration removed (an ICRS direction) when q_si is given.
+  std::optional<Vec3> s_inertial_approx;
 };
 using StarLookup = std::function<std::optional<astro::StarPlace>(const StarLookupQuery&)>;
 
 struct PipelineOptions {
   astro::NutationFn nutation = &astro::nutation_iau2000b;
   bool unit_norm = false;        // exact unit-norm solve instead of eq. 25
-  bool diurnal_iteration = true; // redo with the solved position (diurnal aberration)
-  double fast_path_max_s = 60.0; // frames within this of the first use the fast Earth rotation
+  bool diurnal_iteration = true; // the diurnal aberration at the solved position
+  double fast_path_max_s = 60.0; // frames within this of the last full reduction: fast path
   StarLookup lookup;             // catalog; empty = records must carry ra/dec
   double h_m = 0.0;              // observer height for the diurnal aberration
-  // Pools with more stars than this (or than kMaxStars, or more than kMaxFrames frames) are
-  // solved by host-side accumulation of the same sums (eq. 25 and the covariance) instead of
-  // a StarBatch; the unit-norm option then does not apply.
-  int max_batch_stars = kMaxStars;
   // Leap seconds (TAI - UTC); nullptr = the built-in table.
   const astro::LeapSecondTable* leap_seconds = nullptr;
 };
@@ -49,28 +43,29 @@ struct PipelineCounters {
   int stars_unidentified = 0;  // no ra/dec and no catalog match
 };
 
-// The batch for N frames (one solve) at an approximate observer position (for the diurnal
-// aberration). Fails (with a message) when a frame lacks what a solve needs or the frames do
-// not fit a StarBatch (solve_frames then pools them on the host instead).
-struct BatchBuild {
-  StarBatch batch;
-  double mean_t_offset_s = 0.0;  // mean of the frames' times relative to the first (SI s)
-  std::optional<Mat3> c_fs_first;  // C_FS of frame 0 when its q_si is given (for heading)
-  Vec3 g_a_first = Vec3::Zero();
-  PipelineCounters counters;
+// The pipeline configuration of a configuration file and the options (the firmware builds the
+// same from its settings: firmware/fix_engine.hpp).
+fix::PipelineConfig pipeline_config(const Config& config, const PipelineOptions& options);
+
+// One pipeline for a whole log, as the firmware keeps one: the astronomy's fast path and the
+// observer position carry from one solve to the next.
+class SolveSession {
+ public:
+  SolveSession(const Config& config, const PipelineOptions& options);
+  // One fix (valid or not) for N frames.
+  FixRecord solve(std::span<const ObservationFrame* const> frames, PipelineCounters* counters = nullptr);
+  const fix::FixPipeline& pipeline() const { return pipeline_; }
+
+ private:
+  bool feed(const ObservationFrame& f, int pool_frames, PipelineCounters& counters,
+            std::optional<Mat3>& c_fs, std::string& error);
+  Config config_;
+  PipelineOptions options_;
+  fix::FixPipeline pipeline_;
+  bool configured_ = false;
 };
-bool build_star_batch(std::span<const ObservationFrame* const> frames, const Config& config,
-                      const PipelineOptions& options, double approx_lat_rad,
-                      double approx_lon_rad, BatchBuild& out, std::string& error);
 
-// The same with the diurnal aberration switched (the first pass of solve_frames runs without
-// it, for a geocentric observer).
-bool build_star_batch_with(std::span<const ObservationFrame* const> frames, const Config& config,
-                           const PipelineOptions& options, double approx_lat_rad,
-                           double approx_lon_rad, bool diurnal, BatchBuild& out,
-                           std::string& error);
-
-// The whole pipeline: one fix (valid or not) for N frames.
+// A fresh session for one solve.
 FixRecord solve_frames(std::span<const ObservationFrame* const> frames, const Config& config,
                        const PipelineOptions& options, PipelineCounters* counters = nullptr);
 

@@ -24,7 +24,7 @@ CommandOutcome read_group(const Frame& f, const Settings& current, Group Setting
     o.field = static_cast<std::uint8_t>(fr.bad_field());
     return o;
   }
-  if (!is_rotation(candidate.mount)) {
+  if (!settings_consistent(candidate)) {
     o.reason = NakReason::kInconsistent;
     return o;
   }
@@ -61,6 +61,7 @@ CommandOutcome apply_command(const Frame& f, const Settings& current, Settings& 
     case kCmdSetMount: return read_group(f, current, &Settings::mount, next);
     case kCmdSetLimits: return read_group(f, current, &Settings::limits, next);
     case kCmdSetDeflection: return read_group(f, current, &Settings::deflection, next);
+    case kCmdSetIntegrity: return read_group(f, current, &Settings::integrity, next);
     case kCmdGetSettings:
       if (f.payload_size != 0) o.reason = NakReason::kBadLength;
       else o.send_settings = true;

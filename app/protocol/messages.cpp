@@ -24,6 +24,18 @@ void fix_fields(Msg& m, Io& io) {
 }
 
 template <class Msg, class Io>
+void integrity_fields(Msg& m, Io& io) {
+  io.field(m.fix_sequence);
+  io.field(m.state);
+  io.field(m.flags);
+  io.field(m.n_stars);
+  io.field(m.n_excluded);
+  io.field(m.n_frames);
+  io.field(m.reserved);
+  io.field(m.protection_level_m);
+}
+
+template <class Msg, class Io>
 void status_fields(Msg& m, Io& io) {  // the two health blocks follow (write_health / read_health)
   io.field(m.uptime_us);
   io.field(m.t_utc_us);
@@ -88,6 +100,14 @@ std::size_t encode_fix(const FixMessage& m, std::uint8_t* out, std::size_t capac
 
 bool decode_fix(const std::uint8_t* payload, std::size_t n, FixMessage& out) {
   return decode_plain<FixMessage, fix_fields<FixMessage, ByteReader>>(payload, n, out);
+}
+
+std::size_t encode_integrity(const IntegrityMessage& m, std::uint8_t* out, std::size_t capacity) {
+  return encode_plain<IntegrityMessage, integrity_fields<const IntegrityMessage, ByteWriter>>(m, out, capacity);
+}
+
+bool decode_integrity(const std::uint8_t* payload, std::size_t n, IntegrityMessage& out) {
+  return decode_plain<IntegrityMessage, integrity_fields<IntegrityMessage, ByteReader>>(payload, n, out);
 }
 
 const char* to_string(SensorState s) {

@@ -14,6 +14,7 @@ inline constexpr std::uint8_t kMsgStatus = 0x02;
 inline constexpr std::uint8_t kMsgAck = 0x03;
 inline constexpr std::uint8_t kMsgNak = 0x04;
 inline constexpr std::uint8_t kMsgSettings = 0x05;
+inline constexpr std::uint8_t kMsgIntegrity = 0x06;
 // Host -> firmware.
 inline constexpr std::uint8_t kCmdSetTime = 0x10;
 inline constexpr std::uint8_t kCmdSetEop = 0x11;
@@ -24,16 +25,18 @@ inline constexpr std::uint8_t kCmdSetNoise = 0x15;
 inline constexpr std::uint8_t kCmdSetMount = 0x16;
 inline constexpr std::uint8_t kCmdSetLimits = 0x17;
 inline constexpr std::uint8_t kCmdSetDeflection = 0x18;
+inline constexpr std::uint8_t kCmdSetIntegrity = 0x19;
 inline constexpr std::uint8_t kCmdGetSettings = 0x1E;
 inline constexpr std::uint8_t kCmdResetSettings = 0x1F;
 
 // FIX flags (DESIGN.md §5).
 inline constexpr std::uint16_t kFixValid = 1u << 0;
-inline constexpr std::uint16_t kFixOutliersRejected = 1u << 1;
+inline constexpr std::uint16_t kFixOutliersRejected = 1u << 1;  // stars excluded (integrity)
 inline constexpr std::uint16_t kFixDefaultCalibration = 1u << 2;
 inline constexpr std::uint16_t kFixIllConditioned = 1u << 3;
 inline constexpr std::uint16_t kFixStale = 1u << 4;
 inline constexpr std::uint16_t kFixMoving = 1u << 5;
+inline constexpr std::uint16_t kFixIntegrityFailed = 1u << 6;  // then bit 0 is clear
 
 inline constexpr std::size_t kFixPayloadSize = 48;
 
@@ -53,6 +56,24 @@ struct FixMessage {
 
 std::size_t encode_fix(const FixMessage& m, std::uint8_t* out, std::size_t capacity);
 bool decode_fix(const std::uint8_t* payload, std::size_t n, FixMessage& out);
+
+// The integrity of one FIX (docs/integrity.md), sent right after it.
+inline constexpr std::size_t kIntegrityPayloadSize = 16;
+inline constexpr std::uint8_t kIntegrityPlAvailable = 1u << 0;
+
+struct IntegrityMessage {
+  std::uint16_t fix_sequence = 0;    // the sequence number of the FIX it belongs to
+  std::uint8_t state = 0;            // fix::Integrity
+  std::uint8_t flags = 0;            // bit 0: protection level available
+  std::uint16_t n_stars = 0;         // true count (FIX n_stars clamps at 255)
+  std::uint16_t n_excluded = 0;      // stars excluded (and stars of refused frames of a pool)
+  std::uint16_t n_frames = 0;
+  std::uint16_t reserved = 0;
+  float protection_level_m = 0.0f;   // horizontal, at the configured integrity risk
+};
+
+std::size_t encode_integrity(const IntegrityMessage& m, std::uint8_t* out, std::size_t capacity);
+bool decode_integrity(const std::uint8_t* payload, std::size_t n, IntegrityMessage& out);
 
 // Sensor link state as the firmware sees it.
 enum class SensorState : std::uint8_t {

@@ -15,6 +15,10 @@ bool is_rotation(const MountSettings& m) {
   return det > 0.0;
 }
 
+bool settings_consistent(const Settings& s) {
+  return is_rotation(s.mount) && s.integrity.incl_temp_min_c < s.integrity.incl_temp_max_c;
+}
+
 std::size_t write_settings(const Settings& s, std::uint8_t* out, std::size_t capacity) {
   Settings copy = s;
   ByteWriter w(out, capacity);
@@ -28,7 +32,7 @@ bool read_settings(const std::uint8_t* data, std::size_t n, Settings& out) {
   ByteReader r(data, n);
   FieldReader fr(r);
   visit_fields(s, fr);
-  if (!r.done() || fr.problem() != FieldReader::kFine || !is_rotation(s.mount)) return false;
+  if (!r.done() || fr.problem() != FieldReader::kFine || !settings_consistent(s)) return false;
   out = s;
   return true;
 }

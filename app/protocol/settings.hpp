@@ -73,6 +73,19 @@ struct LimitSettings {
   std::uint32_t settle_ms = 2000;           // quiet time after motion before fixes count again
 };
 
+// docs/integrity.md: the chi-square test, exclusion, protection level, the systematic floor and
+// the inclinometer checks.
+struct IntegritySettings {
+  double p_false_alarm = 1e-3;
+  double integrity_risk = 1e-7;
+  double p_fault_per_star = 1e-3;
+  std::uint8_t max_excluded = 2;
+  double sigma_floor_arcsec = 0.0;     // common to every frame of one orientation
+  double incl_temp_min_c = -40.0;      // the calibrated temperature range
+  double incl_temp_max_c = 85.0;
+  std::uint8_t incl_frozen_frames = 0; // identical readings in a row that mean frozen (0: off)
+};
+
 struct Settings {
   CalibrationSettings calibration;
   std::uint8_t calibration_set = 0;  // 0 until a calibration is accepted (FIX flag bit 2)
@@ -83,6 +96,7 @@ struct Settings {
   DeflectionSettings deflection;
   BatchSettings batch;
   LimitSettings limits;
+  IntegritySettings integrity;
 };
 
 // Field lists. V provides f64(double&, lo, hi), u8(std::uint8_t&, lo, hi) and
@@ -144,6 +158,17 @@ constexpr void visit_fields(LimitSettings& l, V& v) {
   v.u32(l.settle_ms, 0, 60000);
 }
 template <class V>
+constexpr void visit_fields(IntegritySettings& i, V& v) {
+  v.f64(i.p_false_alarm, 1e-9, 0.5);
+  v.f64(i.integrity_risk, 1e-12, 0.5);
+  v.f64(i.p_fault_per_star, 1e-9, 0.5);
+  v.u8(i.max_excluded, 0, 4);
+  v.f64(i.sigma_floor_arcsec, 0.0, 600.0);
+  v.f64(i.incl_temp_min_c, -150.0, 150.0);
+  v.f64(i.incl_temp_max_c, -150.0, 150.0);
+  v.u8(i.incl_frozen_frames, 0, 255);
+}
+template <class V>
 constexpr void visit_fields(Settings& s, V& v) {
   visit_fields(s.calibration, v);
   v.u8(s.calibration_set, 0, 1);
@@ -154,6 +179,7 @@ constexpr void visit_fields(Settings& s, V& v) {
   visit_fields(s.deflection, v);
   visit_fields(s.batch, v);
   visit_fields(s.limits, v);
+  visit_fields(s.integrity, v);
 }
 
 // Serialises fields in list order (little-endian, f64 as IEEE 754 binary64).
@@ -230,6 +256,9 @@ constexpr int encoded_size() {
 
 // C_SA must be a proper rotation: C C^T = I to 1e-6 and det C > 0.
 bool is_rotation(const MountSettings& m);
+
+// Fields in range but not together: C_SA not a rotation, the temperature range empty.
+bool settings_consistent(const Settings& s);
 
 // Every field in range and C_SA a rotation (settings from storage are checked like commands).
 bool settings_valid(const Settings& s);

@@ -42,14 +42,14 @@ void emit_malformed(const host::LogLineResult& r, Counts& counts) {
   emit(bad, counts);
 }
 
-void solve_group(const std::vector<const host::ObservationFrame*>& group, const host::Config& config,
-                 const host::PipelineOptions& options, host::CatalogLookup& catalog, Counts& counts) {
+void solve_group(const std::vector<const host::ObservationFrame*>& group, host::SolveSession& session,
+                 host::CatalogLookup& catalog, Counts& counts) {
   if (group.empty()) return;
   // Candidates for identification move by their proper motion to the group's epoch.
   catalog.begin_solve(static_cast<double>(group.front()->utc.t_utc_us - 946728000000000LL) /
                       (86400e6 * 365.25));
   host::PipelineCounters pc;
-  host::FixRecord fix = host::solve_frames(group, config, options, &pc);
+  host::FixRecord fix = session.solve(group, &pc);
   counts.stars_unidentified += pc.stars_unidentified;
   if (!fix.valid) {
     if (fix.error.rfind("line ", 0) == 0) {
@@ -85,11 +85,12 @@ int run_solve(int argc, char** argv) {
       ->check(CLI::IsMember({"2000b", "2000a"}));
   app.add_flag("--unit-norm", unit_norm, "use the exact unit-norm (Lagrange) solve, eq. 17-22");
   app.add_flag("--no-diurnal-iteration", no_diurnal,
-               "solve once, without diurnal aberration (default: solve, then redo with the "
-               "solved position)");
+               "leave the diurnal aberration out (default: at the solved position, moved when a "
+               "fix lands more than 6 km from it)");
   app.add_option("--fast-path-max-s", fast_path_max_s,
-                 "pooled frames within this many seconds of the first use the fast Earth "
-                 "rotation (about the CIP); others get the full reduction")
+                 "frames within this many seconds of the last full reduction of the astronomy use "
+                 "the fast Earth rotation (about the CIP), as the firmware; others get the full "
+                 "reduction")
       ->check(CLI::Range(0.0, 86400.0));
   app.add_option("--height-m", height_m, "observer height above the ellipsoid (diurnal aberration)")
       ->check(CLI::Range(-1000.0, 100000.0));
@@ -139,6 +140,7 @@ int run_solve(int argc, char** argv) {
   host::CatalogLookup catalog(identify_tolerance_arcsec * kRadPerArcsec);
   options.lookup = catalog.function();
 
+  host::SolveSession session(config, options);
   host::ObservationLogReader reader(*in, leap_table);
   Counts counts;
   host::LogLineResult line;
@@ -160,7 +162,7 @@ int run_solve(int argc, char** argv) {
     const host::ObservationFrame* f = keep.back().get();
     if (per_orientation) {
       if (!f->orientation) {
-        solve_group({f}, config, options, catalog, counts);
+        solve_group({f}, session, catalog, counts);
         keep.pop_back();
         continue;
       }
@@ -171,13 +173,13 @@ int run_solve(int argc, char** argv) {
     }
     group.push_back(f);
     if (static_cast<int>(group.size()) == batch) {
-      solve_group(group, config, options, catalog, counts);
+      solve_group(group, session, catalog, counts);
       group.clear();
       keep.clear();
     }
   }
-  solve_group(group, config, options, catalog, counts);  // a final, shorter batch
-  for (std::int32_t o : orientation_order) solve_group(by_orientation[o], config, options, catalog, counts);
+  solve_group(group, session, catalog, counts);  // a final, shorter batch
+  for (std::int32_t o : orientation_order) solve_group(by_orientation[o], session, catalog, counts);
 
   std::fprintf(stderr,
                "dss solve: %d lines, %d frames, %d malformed; %d fixes valid, %d invalid; "
@@ -189,6 +191,23 @@ int run_solve(int argc, char** argv) {
                  "dss solve: %d frames without incl.temp_c: taken at T_cal_c = %g deg C (no "
                  "temperature correction)\n",
                  frames_without_temp, config.incl.t_cal_c);
+  const fix::PipelineCounters& fc = session.pipeline().counters();
+  if (fc.leap_crossings > 0)
+    std::fprintf(stderr,
+                 "dss solve: the log crosses a leap second: %u frames after it use dut1_s + the "
+                 "step (UT1 - UTC at the first frame, UT1 kept continuous)\n",
+                 static_cast<unsigned>(fc.leap_crossings));
+  std::fprintf(stderr, "dss solve: integrity: %u stars excluded, %u frames refused (",
+               static_cast<unsigned>(fc.stars_excluded), static_cast<unsigned>(fc.frames_refused));
+  bool first_reason = true;
+  for (int i = 0; i < fix::kIntegrityCount; ++i) {
+    const auto st = static_cast<fix::Integrity>(i);
+    if (fix::integrity_allows_fix(st) || fc.by_integrity[static_cast<std::size_t>(i)] == 0) continue;
+    std::fprintf(stderr, "%s%u %s", first_reason ? "" : ", ",
+                 static_cast<unsigned>(fc.by_integrity[static_cast<std::size_t>(i)]), fix::to_string(st));
+    first_reason = false;
+  }
+  std::fprintf(stderr, ")\n");
   const host::CatalogLookupCounts& cc = catalog.counts();
   using catalog::IdentifyStatus;
   auto by = [&](IdentifyStatus st) { return cc.by_attitude[static_cast<std::size_t>(st)]; };

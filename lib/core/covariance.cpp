@@ -6,31 +6,47 @@
 
 namespace dss {
 
-Mat3 gravity_covariance(const StarBatch& batch, const GravitySolution& solution,
-                        const NoiseModel& noise) {
+Mat3 FrameCovarianceSums::middle(const NoiseModel& noise) const {
   const double var_s = noise.sigma_star_rad * noise.sigma_star_rad;
   const double var_g = noise.sigma_incl_rad * noise.sigma_incl_rad;
-  Mat3 star_term = Mat3::Zero();
-  std::array<Mat3, kMaxFrames> g_k;
-  for (int k = 0; k < batch.n_frames; ++k) g_k[static_cast<std::size_t>(k)].setZero();
+  const Mat3 r_g = var_g * (Mat3::Identity() - g_s * g_s.transpose());
+  return var_s * star_unit + g_k * r_g * g_k.transpose();
+}
+
+Mat3 solve_sensitivity(const GravitySolution& solution) {
+  if (!solution.unit_norm) return solution.normal_inverse;
+  const Vec3& g = solution.g_f;
+  // Tangent basis: any vector not parallel to g, orthonormalised.
+  const Vec3 seed = std::fabs(g.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  const Vec3 a = g.cross(seed).normalized();
+  const Vec3 c = g.cross(a);
+  Eigen::Matrix<double, 3, 2> t;
+  t.col(0) = a;
+  t.col(1) = c;
+  const Mat2 reduced = t.transpose() * (solution.normal - solution.lagrange * Mat3::Identity()) * t;
+  return t * reduced.inverse() * t.transpose();
+}
+
+Mat3 gravity_covariance(const Mat3& middle, const GravitySolution& solution,
+                        const NoiseModel& noise) {
+  const Mat3 k = solve_sensitivity(solution);
+  const Vec3& g = solution.g_f;
+  const double var_floor = noise.sigma_floor_rad * noise.sigma_floor_rad;
+  return k * middle * k.transpose() + var_floor * (Mat3::Identity() - g * g.transpose());
+}
+
+Mat3 gravity_covariance(const StarBatch& batch, const GravitySolution& solution,
+                        const NoiseModel& noise) {
+  std::array<FrameCovarianceSums, kMaxFrames> frames;
+  for (int k = 0; k < batch.n_frames; ++k)
+    frames[static_cast<std::size_t>(k)].g_s = batch.gravity_s[static_cast<std::size_t>(k)];
   for (int i = 0; i < batch.n_stars; ++i) {
-    const Vec3 s_f = batch.star_f.row(i).transpose();
-    const Vec3 s_s = batch.star_s.row(i).transpose();
     const std::size_t k = batch.frame[static_cast<std::size_t>(i)];
-    const double sg = s_s.dot(batch.gravity_s[k]);
-    const double p_i = var_s * (1.0 - sg * sg);
-    star_term.noalias() += p_i * (s_f * s_f.transpose());
-    g_k[k].noalias() += s_f * s_s.transpose();
+    frames[k].add(batch.star_f.row(i).transpose(), batch.star_s.row(i).transpose(), batch.gamma(i));
   }
-  Mat3 middle = star_term;
-  for (int k = 0; k < batch.n_frames; ++k) {
-    const std::size_t kk = static_cast<std::size_t>(k);
-    const Vec3& g_s = batch.gravity_s[kk];
-    const Mat3 r_g = var_g * (Mat3::Identity() - g_s * g_s.transpose());
-    middle.noalias() += g_k[kk] * r_g * g_k[kk].transpose();
-  }
-  const Mat3& h_inv = solution.normal_inverse;
-  return h_inv * middle * h_inv;  // H^-1 is symmetric
+  Mat3 middle = Mat3::Zero();
+  for (int k = 0; k < batch.n_frames; ++k) middle += frames[static_cast<std::size_t>(k)].middle(noise);
+  return gravity_covariance(middle, solution, noise);
 }
 
 FixCovariance project_covariance(const Mat3& p_g, const Vec3& g_f, const Ellipsoid& ellipsoid) {
@@ -58,10 +74,15 @@ FixCovariance project_covariance(const Mat3& p_g, const Vec3& g_f, const Ellipso
   return out;
 }
 
+bool noise_valid(const NoiseModel& n) {
+  return std::isfinite(n.sigma_star_rad) && std::isfinite(n.sigma_incl_rad) &&
+         std::isfinite(n.sigma_floor_rad) && n.sigma_star_rad >= 0.0 && n.sigma_incl_rad >= 0.0 &&
+         n.sigma_floor_rad >= 0.0;
+}
+
 Status fix_covariance(const StarBatch& batch, const GravitySolution& solution,
                       const NoiseModel& noise, const Ellipsoid& ellipsoid, FixCovariance& out) {
-  if (!std::isfinite(noise.sigma_star_rad) || !std::isfinite(noise.sigma_incl_rad) ||
-      noise.sigma_star_rad < 0.0 || noise.sigma_incl_rad < 0.0) {
+  if (!noise_valid(noise)) {
     return Status::kInvalidInput;
   }
   out = project_covariance(gravity_covariance(batch, solution, noise), solution.g_f, ellipsoid);

@@ -18,7 +18,33 @@ namespace dss {
 struct NoiseModel {
   double sigma_star_rad = 7.2 * kRadPerArcsec;  // per-axis star direction noise (sigma_s Delta / f)
   double sigma_incl_rad = 3.6 * kRadPerArcsec;  // per-axis inclinometer noise sigma_g
+  // Per-axis error of the solved vertical common to every frame of one orientation (it does not
+  // average down in a pool): added as sigma_floor^2 (I - g g^T) to P.
+  double sigma_floor_rad = 0.0;
 };
+
+// One frame's part of eq. 46's middle term: the star term without sigma_s^2,
+// sum (1 - gamma_i^2) s_F,i s_F,i^T, and G_k = sum s_F,i s~_S,i^T with the frame's g~_S.
+// O(1) in memory whatever the number of stars; frames of a pool each keep their own.
+struct FrameCovarianceSums {
+  Mat3 star_unit = Mat3::Zero();
+  Mat3 g_k = Mat3::Zero();
+  Vec3 g_s = Vec3::Zero();
+  void add(const Vec3& s_f, const Vec3& s_s, double gamma) {
+    star_unit.noalias() += (1.0 - gamma * gamma) * (s_f * s_f.transpose());
+    g_k.noalias() += s_f * s_s.transpose();
+  }
+  // sigma_s^2 star_unit + G_k R_gS G_k^T, R_gS = sigma_g^2 (I - g_S g_S^T) (eq. 47, 48).
+  Mat3 middle(const NoiseModel& noise) const;
+};
+
+// d g_F* / d b (b = S_F^T gamma~): H^-1 for eq. 25; for the unit-norm solve the constrained
+// sensitivity T (T^T (H - L I) T)^-1 T^T, T spanning the plane normal to g (eq. 17's L).
+Mat3 solve_sensitivity(const GravitySolution& solution);
+
+// P (eq. 46) from the summed middle term of every frame of the solve, plus the floor.
+Mat3 gravity_covariance(const Mat3& middle, const GravitySolution& solution,
+                        const NoiseModel& noise);
 
 struct FixCovariance {
   Mat3 p_g = Mat3::Zero();           // eq. 46: covariance of g_F*, dimensionless^2
@@ -35,6 +61,9 @@ Mat3 gravity_covariance(const StarBatch& batch, const GravitySolution& solution,
 
 // Projection of P onto the tangent plane at g_f and its conversion to metres (eq. 49-52).
 FixCovariance project_covariance(const Mat3& p_g, const Vec3& g_f, const Ellipsoid& ellipsoid);
+
+// Every figure finite and non-negative.
+bool noise_valid(const NoiseModel& noise);
 
 // Both of the above. Fails only on invalid noise figures (negative or non-finite).
 Status fix_covariance(const StarBatch& batch, const GravitySolution& solution,

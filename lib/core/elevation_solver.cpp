@@ -11,18 +11,21 @@ namespace {
 
 // Normal equations H = S_F^T S_F and b = S_F^T gamma~, by explicit O(N) sums (no GEMM path,
 // no temporaries).
-void normal_equations(const StarBatch& batch, Mat3& h, Vec3& b) {
+void normal_equations(const StarBatch& batch, NormalEquations& ne) {
   double h00 = 0, h01 = 0, h02 = 0, h11 = 0, h12 = 0, h22 = 0;
-  double b0 = 0, b1 = 0, b2 = 0;
+  double b0 = 0, b1 = 0, b2 = 0, c = 0;
   for (int i = 0; i < batch.n_stars; ++i) {
     const double x = batch.star_f(i, 0), y = batch.star_f(i, 1), z = batch.star_f(i, 2);
     const double g = batch.gamma(i);
     h00 += x * x; h01 += x * y; h02 += x * z;
     h11 += y * y; h12 += y * z; h22 += z * z;
     b0 += g * x; b1 += g * y; b2 += g * z;
+    c += g * g;
   }
-  h << h00, h01, h02, h01, h11, h12, h02, h12, h22;
-  b << b0, b1, b2;
+  ne.h << h00, h01, h02, h01, h11, h12, h02, h12, h22;
+  ne.b << b0, b1, b2;
+  ne.gamma_sq = c;
+  ne.n_stars = batch.n_stars;
 }
 
 Status check_batch(const StarBatch& batch) { return batch.validate(); }
@@ -54,23 +57,29 @@ double rms_residual_rad(const StarBatch& batch, const Vec3& g_f) {
 Status solve_gravity(const StarBatch& batch, const SolveOptions& options, GravitySolution& out) {
   const Status valid = check_batch(batch);
   if (valid != Status::kOk) return valid;
-  Mat3 h;
-  Vec3 b;
-  normal_equations(batch, h, b);
+  NormalEquations ne;
+  normal_equations(batch, ne);
+  return solve_gravity(ne, options, out);
+}
+
+Status solve_gravity(const NormalEquations& ne, const SolveOptions& options, GravitySolution& out) {
+  if (ne.n_stars < 3) return Status::kTooFewStars;
   Mat3 h_inv;
   double condition = 0.0;
-  const Status inv = checked_inverse_3x3(h, options.max_condition, h_inv, condition);
+  const Status inv = checked_inverse_3x3(ne.h, options.max_condition, h_inv, condition);
   if (inv != Status::kOk) return inv;
-  const Vec3 g = h_inv * b;
+  const Vec3 g = h_inv * ne.b;
   const double norm = g.norm();
   if (!(norm > 1e-6) || !std::isfinite(norm)) return Status::kInvalidInput;
   out.g_f_raw = g;
   out.g_f = g / norm;
+  out.normal = ne.h;
   out.normal_inverse = h_inv;
+  out.unit_norm = false;
   out.condition = condition;
   out.lagrange = 0.0;
-  out.cost = elevation_cost(batch, g);
-  out.n_stars = batch.n_stars;
+  out.cost = ne.cost(g);
+  out.n_stars = ne.n_stars;
   return Status::kOk;
 }
 
@@ -78,9 +87,16 @@ Status solve_gravity_unit_norm(const StarBatch& batch, const SolveOptions& optio
                                GravitySolution& out) {
   const Status valid = check_batch(batch);
   if (valid != Status::kOk) return valid;
-  Mat3 h;
-  Vec3 b;
-  normal_equations(batch, h, b);
+  NormalEquations ne;
+  normal_equations(batch, ne);
+  return solve_gravity_unit_norm(ne, options, out);
+}
+
+Status solve_gravity_unit_norm(const NormalEquations& ne, const SolveOptions& options,
+                               GravitySolution& out) {
+  if (ne.n_stars < 3) return Status::kTooFewStars;
+  const Mat3& h = ne.h;
+  const Vec3& b = ne.b;
   Mat3 h_inv;
   double condition = 0.0;
   const Status inv = checked_inverse_3x3(h, options.max_condition, h_inv, condition);
@@ -152,11 +168,13 @@ Status solve_gravity_unit_norm(const StarBatch& batch, const SolveOptions& optio
   if (!(norm > 0.5) || !std::isfinite(norm)) return Status::kNoConvergence;
   out.g_f = g / norm;
   out.g_f_raw = out.g_f;
+  out.normal = h;
   out.normal_inverse = h_inv;
+  out.unit_norm = true;
   out.condition = condition;
   out.lagrange = lagrange;
-  out.cost = elevation_cost(batch, out.g_f);
-  out.n_stars = batch.n_stars;
+  out.cost = ne.cost(out.g_f);
+  out.n_stars = ne.n_stars;
   return Status::kOk;
 }
 

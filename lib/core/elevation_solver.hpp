@@ -24,11 +24,37 @@ struct SolveOptions {
 struct GravitySolution {
   Vec3 g_f = Vec3::Zero();         // the solution, normalised to unit length
   Vec3 g_f_raw = Vec3::Zero();     // as solved (S+ gamma, or the constrained g, already unit)
+  Mat3 normal = Mat3::Zero();          // S_F^T S_F
   Mat3 normal_inverse = Mat3::Zero();  // (S_F^T S_F)^-1: reused by the covariance
+  bool unit_norm = false;              // from the constrained solve (eq. 17-22)
   double condition = 0.0;          // 1-norm condition number of S_F^T S_F
   double lagrange = 0.0;           // L of eq. 17 (0 for the unconstrained solve)
   double cost = 0.0;               // |S_F g - gamma~|^2 at g_f_raw
   int n_stars = 0;
+};
+
+// The sums a solve needs: H = S_F^T S_F, b = S_F^T gamma~ and gamma~^T gamma~ (for the cost).
+// Sums of frames add: a pool is the sum of its frames' normal equations.
+struct NormalEquations {
+  Mat3 h = Mat3::Zero();
+  Vec3 b = Vec3::Zero();
+  double gamma_sq = 0.0;
+  int n_stars = 0;
+  void add(const Vec3& s_f, double gamma) {
+    h.noalias() += s_f * s_f.transpose();
+    b += gamma * s_f;
+    gamma_sq += gamma * gamma;
+    ++n_stars;
+  }
+  NormalEquations& operator+=(const NormalEquations& o) {
+    h += o.h;
+    b += o.b;
+    gamma_sq += o.gamma_sq;
+    n_stars += o.n_stars;
+    return *this;
+  }
+  // |S_F g - gamma~|^2 from the sums.
+  double cost(const Vec3& g) const { return gamma_sq - 2.0 * b.dot(g) + g.dot(h * g); }
 };
 
 // eq. 25. On failure `out` is left untouched.
@@ -36,6 +62,11 @@ Status solve_gravity(const StarBatch& batch, const SolveOptions& options, Gravit
 
 // eq. 17-22 solved exactly. On failure `out` is left untouched.
 Status solve_gravity_unit_norm(const StarBatch& batch, const SolveOptions& options,
+                               GravitySolution& out);
+
+// The same two solves from accumulated normal equations (any number of stars and frames).
+Status solve_gravity(const NormalEquations& ne, const SolveOptions& options, GravitySolution& out);
+Status solve_gravity_unit_norm(const NormalEquations& ne, const SolveOptions& options,
                                GravitySolution& out);
 
 // Cost |S_F g - gamma~|^2 for any g (for tests and diagnostics).

@@ -156,7 +156,7 @@ TEST(Settings, GroupSizesAreThoseOfProtocolMd) {
   EXPECT_EQ(encoded_size<MountSettings>(), 72);
   EXPECT_EQ(encoded_size<LimitSettings>(), 32);
   EXPECT_EQ(encoded_size<DeflectionSettings>(), 16);
-  EXPECT_EQ(encoded_size<Settings>(), 334);
+  EXPECT_EQ(encoded_size<Settings>(), 384);
 }
 
 TEST(Settings, RecordRoundTripsAndIsChecked) {

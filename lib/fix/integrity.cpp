@@ -1,0 +1,252 @@
+#include "fix/integrity.hpp"
+
+#include <cmath>
+
+#include "core/checked_inverse.hpp"
+#include "core/chi_square.hpp"
+#include "core/elevation_solver.hpp"
+
+namespace dss::fix {
+
+const char* to_string(Integrity s) {
+  switch (s) {
+    case Integrity::kOk: return "ok";
+    case Integrity::kExcluded: return "excluded";
+    case Integrity::kUnavailable: return "unavailable";
+    case Integrity::kTestFailed: return "test failed: no exclusion restores consistency";
+    case Integrity::kStuckVectors: return "stuck or duplicated measured vectors";
+    case Integrity::kDuplicateStar: return "duplicated catalog star";
+    case Integrity::kInclinometerStop: return "inclinometer reading at its stops";
+    case Integrity::kInclinometerFrozen: return "inclinometer reading frozen";
+    case Integrity::kInclinometerTemperature:
+      return "inclinometer temperature outside the calibrated range";
+    case Integrity::kNotSolved: return "not solved";
+  }
+  return "unknown";
+}
+
+double star_weight(double gamma, double var_star) {
+  return 1.0 / (var_star * std::fmax(1.0 - gamma * gamma, 1e-6));
+}
+
+void ThresholdTable::configure(double p_false_alarm) {
+  p_false_alarm_ = p_false_alarm;
+  z_ = -normal_quantile(p_false_alarm);
+  cache_.fill(0.0);
+}
+
+double ThresholdTable::threshold(int dof) {
+  if (dof < 1) return 0.0;
+  if (dof < static_cast<int>(cache_.size())) {
+    double& t = cache_[static_cast<std::size_t>(dof)];
+    if (!(t > 0.0)) t = chi_square_threshold(dof, p_false_alarm_);
+    return t;
+  }
+  const double v = 2.0 / (9.0 * dof);  // Wilson-Hilferty
+  const double c = 1.0 - v + z_ * std::sqrt(v);
+  return dof * c * c * c;
+}
+
+namespace {
+
+// The weighted normal equations of a subset: sum w s s^T, sum w gamma s, sum w gamma^2.
+NormalEquations weighted_sums(const FrameRows& rows, RowMask use, double var_star) {
+  NormalEquations ne;
+  for (int i = 0; i < rows.n; ++i) {
+    if (!(use >> i & 1u)) continue;
+    const double gamma = rows.gamma(i);
+    const double w = star_weight(gamma, var_star);
+    const Vec3& s = rows.s_f[static_cast<std::size_t>(i)];
+    ne.h.noalias() += w * (s * s.transpose());
+    ne.b += (w * gamma) * s;
+    ne.gamma_sq += w * gamma * gamma;
+    ++ne.n_stars;
+  }
+  return ne;
+}
+
+Mat3 unweighted_normal(const FrameRows& rows, RowMask use) {
+  Mat3 h = Mat3::Zero();
+  for (int i = 0; i < rows.n; ++i)
+    if (use >> i & 1u) h.noalias() += rows.s_f[static_cast<std::size_t>(i)] * rows.s_f[static_cast<std::size_t>(i)].transpose();
+  return h;
+}
+
+bool well_conditioned(const FrameRows& rows, RowMask use, double max_condition) {
+  Mat3 inv;
+  double condition = 0.0;
+  return checked_inverse_3x3(unweighted_normal(rows, use), max_condition, inv, condition) == Status::kOk;
+}
+
+}  // namespace
+
+TestResult frame_statistic(const FrameRows& rows, RowMask use, double var_star, bool unit_norm) {
+  TestResult r;
+  const NormalEquations ne = weighted_sums(rows, use, var_star);
+  r.dof = ne.n_stars - solve_parameters(unit_norm);
+  if (r.dof < 1) return r;
+  GravitySolution sol;
+  SolveOptions options;
+  options.max_condition = 1e12;  // the weighted matrix only scores; geometry is checked apart
+  const Status st = unit_norm ? solve_gravity_unit_norm(ne, options, sol) : solve_gravity(ne, options, sol);
+  if (st != Status::kOk) return r;
+  r.statistic = std::fmax(0.0, sol.cost);
+  r.computed = true;
+  return r;
+}
+
+namespace {
+
+struct Candidate {
+  RowMask use = 0;
+  TestResult test;
+  bool passes = false;
+};
+
+Candidate score(const FrameRows& rows, RowMask use, double var_star, bool unit_norm,
+                double max_condition, ThresholdTable& thresholds) {
+  Candidate c;
+  c.use = use;
+  c.test = frame_statistic(rows, use, var_star, unit_norm);
+  c.passes = c.test.computed && c.test.dof >= 1 &&
+             c.test.statistic <= thresholds.threshold(c.test.dof) &&
+             well_conditioned(rows, use, max_condition);
+  return c;
+}
+
+// Keeps the better of two candidates: passing first, then the smaller statistic.
+void keep_better(Candidate& best, const Candidate& c) {
+  if (!c.test.computed) return;
+  if (!best.test.computed || (c.passes && !best.passes) ||
+      (c.passes == best.passes && c.test.statistic < best.test.statistic))
+    best = c;
+}
+
+}  // namespace
+
+ExclusionResult test_and_exclude(const FrameRows& rows, double var_star, bool unit_norm,
+                                 const IntegrityConfig& config, double max_condition,
+                                 ThresholdTable& thresholds) {
+  ExclusionResult out;
+  const RowMask all = all_rows(rows.n);
+  out.use = all;
+  const int p = solve_parameters(unit_norm);
+  out.test = frame_statistic(rows, all, var_star, unit_norm);
+  if (!out.test.computed || out.test.dof < 1) {
+    out.state = Integrity::kUnavailable;
+    return out;
+  }
+  if (out.test.statistic <= thresholds.threshold(out.test.dof)) {
+    // Passed; without a star to spare for exclusion no protection level can be claimed.
+    out.state = rows.n - 1 - p >= 1 ? Integrity::kOk : Integrity::kUnavailable;
+    return out;
+  }
+  Candidate base;
+  base.use = all;
+  base.test = out.test;
+  for (int k = 1; k <= config.max_excluded && rows.n - k - p >= 1; ++k) {
+    Candidate best;
+    if (k <= 2) {  // exhaustive over singles and pairs
+      for (int i = 0; i < rows.n; ++i) {
+        const RowMask without_i = all & ~(RowMask{1} << i);
+        if (k == 1) {
+          keep_better(best, score(rows, without_i, var_star, unit_norm, max_condition, thresholds));
+          continue;
+        }
+        for (int j = i + 1; j < rows.n; ++j)
+          keep_better(best, score(rows, without_i & ~(RowMask{1} << j), var_star, unit_norm,
+                                  max_condition, thresholds));
+      }
+    } else {  // greedy: the best set of k - 1 and one more
+      for (int i = 0; i < rows.n; ++i)
+        if (base.use >> i & 1u)
+          keep_better(best, score(rows, base.use & ~(RowMask{1} << i), var_star, unit_norm,
+                                  max_condition, thresholds));
+    }
+    if (best.passes) {
+      out.state = Integrity::kExcluded;
+      out.use = best.use;
+      out.n_excluded = k;
+      out.test = best.test;
+      return out;
+    }
+    if (best.test.computed) base = best;
+  }
+  out.state = Integrity::kTestFailed;
+  return out;
+}
+
+double missed_noncentrality_root(double threshold, double p_missed) {
+  if (!(p_missed < 1.0)) return 0.0;
+  return std::fmax(0.0, std::sqrt(threshold) - normal_quantile(p_missed));
+}
+
+FaultBound fault_bound(const FrameRows& rows, RowMask use, double var_star, const Mat3& h_inv,
+                       const Vec3& north_m, const Vec3& east_m, const IntegrityConfig& config,
+                       int pool_frames, double threshold) {
+  FaultBound out;
+  const NormalEquations ne = weighted_sums(rows, use, var_star);
+  Mat3 a_inv;
+  double condition = 0.0;
+  if (checked_inverse_3x3(ne.h, 1e14, a_inv, condition) != Status::kOk) return out;
+  const int n = ne.n_stars;
+  const double p = config.p_fault_per_star;
+  const int frames = pool_frames < 1 ? 1 : pool_frames;
+  const bool pairs = config.max_excluded >= 2 && frames == 1;
+  const double n_single = static_cast<double>(n) * frames;
+  const double n_pair = pairs ? 0.5 * n * (n - 1) : 0.0;
+  const double hypotheses = n_single + n_pair;
+  const double risk = 0.5 * config.integrity_risk;  // the other half: fault-free
+  const double mu_single = missed_noncentrality_root(threshold, risk / (hypotheses * p));
+  const double mu_pair = missed_noncentrality_root(threshold, risk / (hypotheses * p * p));
+  // Per star: the horizontal error per unit fault (h_i, metres) and the test's information
+  // about it, q_i = w_i - w_i^2 s_i^T A^-1 s_i (the diagonal of W - W S A^-1 S^T W).
+  std::array<Vec2, kMaxRowsPerFrame> h{};
+  std::array<double, kMaxRowsPerFrame> q{}, w{};
+  for (int i = 0; i < rows.n; ++i) {
+    if (!(use >> i & 1u)) continue;
+    const auto ii = static_cast<std::size_t>(i);
+    const Vec3& s = rows.s_f[ii];
+    w[ii] = star_weight(rows.gamma(i), var_star);
+    q[ii] = std::fmax(w[ii] - w[ii] * w[ii] * s.dot(a_inv * s), 1e-300);
+    const Vec3 d = h_inv * s;
+    h[ii] = Vec2(north_m.dot(d), east_m.dot(d));
+    const double slope = h[ii].norm() / std::sqrt(q[ii]);
+    out.pl_fault_m = std::fmax(out.pl_fault_m, slope * mu_single);
+    out.q_scaled.noalias() += (mu_single * mu_single / q[ii]) * (s * s.transpose());
+  }
+  if (!pairs || mu_pair <= 0.0) return out;
+  for (int i = 0; i < rows.n; ++i) {
+    if (!(use >> i & 1u)) continue;
+    for (int j = i + 1; j < rows.n; ++j) {
+      if (!(use >> j & 1u)) continue;
+      const auto ii = static_cast<std::size_t>(i), jj = static_cast<std::size_t>(j);
+      // Largest |F b|^2 / (b^T Q b) over the pair's fault vectors b: the top eigenvalue of
+      // Q^-1 F^T F (2 x 2).
+      Mat2 qm;
+      const double qij = -w[ii] * w[jj] * rows.s_f[ii].dot(a_inv * rows.s_f[jj]);
+      qm << q[ii], qij, qij, q[jj];
+      Mat2 f;
+      f.col(0) = h[ii];
+      f.col(1) = h[jj];
+      const double det = qm.determinant();
+      if (!(det > 0.0)) continue;
+      const Mat2 m = qm.inverse() * (f.transpose() * f);
+      const double tr = m.trace(), dm = m.determinant();
+      const double top = 0.5 * tr + std::sqrt(std::fmax(0.0, 0.25 * tr * tr - dm));
+      out.pl_fault_m = std::fmax(out.pl_fault_m, std::sqrt(top) * mu_pair);
+    }
+  }
+  return out;
+}
+
+double fault_free_bound_m(const Mat2& c, double integrity_risk) {
+  const double tr = c.trace(), det = c.determinant();
+  const double major = 0.5 * tr + std::sqrt(std::fmax(0.0, 0.25 * tr * tr - det));
+  // Half the risk is the fault-free share. r^2 <= sigma_major^2 chi2_2, and
+  // P(chi2_2 > k^2) = exp(-k^2 / 2): a bound for any shape of the error ellipse.
+  const double k = std::sqrt(-2.0 * std::log(0.5 * integrity_risk));
+  return k * std::sqrt(std::fmax(0.0, major));
+}
+
+}  // namespace dss::fix
