@@ -59,7 +59,9 @@ Status solve_gravity(const StarBatch& batch, const SolveOptions& options, Gravit
   if (valid != Status::kOk) return valid;
   NormalEquations ne;
   normal_equations(batch, ne);
-  return solve_gravity(ne, options, out);
+  const Status st = solve_gravity(ne, options, out);
+  if (st == Status::kOk) out.cost = elevation_cost(batch, out.g_f_raw);  // exact, not from sums
+  return st;
 }
 
 Status solve_gravity(const NormalEquations& ne, const SolveOptions& options, GravitySolution& out) {
@@ -89,7 +91,9 @@ Status solve_gravity_unit_norm(const StarBatch& batch, const SolveOptions& optio
   if (valid != Status::kOk) return valid;
   NormalEquations ne;
   normal_equations(batch, ne);
-  return solve_gravity_unit_norm(ne, options, out);
+  const Status st = solve_gravity_unit_norm(ne, options, out);
+  if (st == Status::kOk) out.cost = elevation_cost(batch, out.g_f);  // exact, not from sums
+  return st;
 }
 
 Status solve_gravity_unit_norm(const NormalEquations& ne, const SolveOptions& options,

@@ -22,11 +22,11 @@ const astro::LeapSecondTable& leaps(const PipelineConfig& c) {
   return c.leap_seconds ? *c.leap_seconds : astro::LeapSecondTable::builtin();
 }
 
-void add_weighted(NormalEquations& ne, const Vec3& s, double gamma, double w) {
-  ne.h.noalias() += w * (s * s.transpose());
-  ne.b += (w * gamma) * s;
-  ne.gamma_sq += w * gamma * gamma;
-  ++ne.n_stars;
+// The frame's own raw solution (the reference of its centred sums), zero when singular.
+Vec3 raw_solution(const NormalEquations& ne) {
+  Mat3 inv;
+  double condition = 0.0;
+  return checked_inverse_3x3(ne.h, 1e14, inv, condition) == Status::kOk ? Vec3(inv * ne.b) : Vec3::Zero();
 }
 
 }  // namespace
@@ -47,6 +47,7 @@ Status FixPipeline::configure(const PipelineConfig& config) {
   if (!noise_valid(config.noise)) return Status::kInvalidInput;
   config_ = config;
   var_star_ = config.noise.sigma_star_rad * config.noise.sigma_star_rad;
+  var_weight_ = var_star_ > 0.0 ? var_star_ : 1.0;  // the sums' weights need a scale
   refraction_ = astro::Refraction(config.atmosphere);
   thresholds_.configure(config.integrity.p_false_alarm);
   astro_valid_ = false;
@@ -220,7 +221,7 @@ FrameOutcome FixPipeline::end_frame(int pool_frames) {
     out.status = st;
     ++counters_.frames_refused;
     ++counters_.by_integrity[static_cast<std::size_t>(why)];
-    if (worst_refusal_ == Integrity::kOk) worst_refusal_ = why;
+    if (worst_refusal_ == Integrity::kOk || worst_refusal_ == Integrity::kNotSolved) worst_refusal_ = why;
     refused_stars_ += rows_.n;
     return out;
   };
@@ -263,19 +264,25 @@ FrameOutcome FixPipeline::end_frame(int pool_frames) {
 void FixPipeline::fill_slot(Slot& slot, RowMask use, const FrameOutcome& outcome, int pool_frames) {
   FrameCovarianceSums cov;
   cov.g_s = rows_.g_s;
-  NormalEquations b_s;  // Woodbury pieces in F_S: h = sum w s_S s_S^T, b = sum w gamma s_S
-  Mat3 cross = Mat3::Zero();  // sum w s_S s_F^T
+  for (int i = 0; i < rows_.n; ++i)
+    if (use >> i & 1u) slot.ne.add(rows_.s_f[static_cast<std::size_t>(i)], rows_.gamma(i));
+  slot.weighted.ref = raw_solution(slot.ne);
+  // Woodbury pieces in F_S, with the residuals about the reference: C = sum w s_S s_S^T,
+  // u = sum w r s_S, and sum w s_S s_F^T.
+  Mat3 c_ss = Mat3::Zero(), cross = Mat3::Zero();
+  Vec3 u = Vec3::Zero();
   for (int i = 0; i < rows_.n; ++i) {
     if (!(use >> i & 1u)) continue;
     const auto ii = static_cast<std::size_t>(i);
     const double gamma = rows_.gamma(i);
     const Vec3& s_f = rows_.s_f[ii];
     const Vec3& s_s = rows_.s_s[ii];
-    slot.ne.add(s_f, gamma);
     cov.add(s_f, s_s, gamma);
-    const double w = star_weight(gamma, var_star_);
-    add_weighted(slot.weighted, s_f, gamma, w);
-    add_weighted(b_s, s_s, gamma, w);
+    const double w = star_weight(gamma, var_weight_);
+    slot.weighted.add(s_f, gamma, w);
+    const double r = gamma - s_f.dot(slot.weighted.ref);
+    c_ss.noalias() += w * (s_s * s_s.transpose());
+    u += (w * r) * s_s;
     cross.noalias() += w * (s_s * s_f.transpose());
   }
   slot.n_frames = 1;
@@ -285,11 +292,11 @@ void FixPipeline::fill_slot(Slot& slot, RowMask use, const FrameOutcome& outcome
   // R^-1 = D^-1 - D^-1 S_S M S_S^T D^-1 with M = Q (I + C Q)^-1, C = S_S^T D^-1 S_S.
   const double var_g = config_.noise.sigma_incl_rad * config_.noise.sigma_incl_rad;
   const Mat3 q = var_g * (Mat3::Identity() - rows_.g_s * rows_.g_s.transpose());
-  const Mat3 m = q * (Mat3::Identity() + b_s.h * q).inverse();
+  const Mat3 m = q * (Mat3::Identity() + c_ss * q).inverse();
   slot.reduced = slot.weighted;
   slot.reduced.h -= cross.transpose() * m * cross;
-  slot.reduced.b -= cross.transpose() * (m * b_s.b);
-  slot.reduced.gamma_sq -= b_s.b.dot(m * b_s.b);
+  slot.reduced.b -= cross.transpose() * (m * u);
+  slot.reduced.c -= u.dot(m * u);
   // The fault part of the protection level, in the frame's own geometry.
   slot.pl_available = outcome.integrity != Integrity::kUnavailable;
   Mat3 h_inv;
@@ -328,14 +335,8 @@ bool FixPipeline::test_pool(Fix& fix, int& skip) {
   if (n_slots_ < 2 || var_star_ <= 0.0) return true;
   auto statistic = [&](int without, double& t, bool& passes) {
     const Slot s = pool_total(without);
-    GravitySolution sol;
-    SolveOptions options;
-    options.max_condition = 1e12;
-    const int dof = s.reduced.n_stars - solve_parameters(config_.unit_norm);
-    const Status st = config_.unit_norm ? solve_gravity_unit_norm(s.reduced, options, sol)
-                                        : solve_gravity(s.reduced, options, sol);
-    if (st != Status::kOk || dof < 1) return false;
-    t = sol.cost;
+    const int dof = s.reduced.n - solve_parameters(config_.unit_norm);
+    if (dof < 1 || !minimise(s.reduced, config_.unit_norm, t)) return false;
     passes = t <= thresholds_.threshold(dof);
     return true;
   };
@@ -374,6 +375,8 @@ Fix FixPipeline::solve_pool() {
   fix.n_frames = accumulated_;
   fix.n_excluded = pool_excluded_ + refused_stars_;
   if (n_slots_ == 0) {
+    fix.n_frames = attempted_;
+    fix.n_excluded = 0;  // nothing solved: the integrity state says why
     fix.integrity = worst_refusal_ == Integrity::kOk ? Integrity::kNotSolved : worst_refusal_;
     fix.solve_status = Status::kTooFewStars;
     return fix;
@@ -403,9 +406,9 @@ Fix FixPipeline::solve_pool() {
   fix.condition = sol.condition;
   fix.cov = project_covariance(gravity_covariance(total.cov_middle, sol, config_.noise), sol.g_f, kWgs84);
   fix.rms_residual_rad =
-      std::sqrt(std::fmax(0.0, var_star_ * total.weighted.cost(sol.g_f)) / fix.n_stars);
-  if (!(var_star_ > 0.0))
-    fix.rms_residual_rad = std::sqrt(std::fmax(0.0, total.ne.cost(sol.g_f)) / fix.n_stars);
+      std::sqrt(std::fmax(0.0, var_weight_ * total.weighted.cost(sol.g_f)) / fix.n_stars);
+  // The weights of the sums are 1 / (sigma_s^2 (1 - gamma^2)): sigma_s^2 w e^2 is the squared
+  // residual as an angle, e / cos(elevation) (docs/conventions.md).
   const bool excluded = fix.n_excluded > 0 || attempted_ > accumulated_;
   fix.integrity = excluded ? Integrity::kExcluded : Integrity::kOk;
   fix.pl_available = total.pl_available;

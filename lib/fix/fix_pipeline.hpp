@@ -20,6 +20,7 @@
 #include "core/covariance.hpp"
 #include "core/elevation_solver.hpp"
 #include "core/inclinometer_model.hpp"
+#include "fix/centered_sums.hpp"
 #include "fix/integrity.hpp"
 
 namespace dss::fix {
@@ -124,8 +125,8 @@ class FixPipeline {
     int n_frames = 0;
     NormalEquations ne;         // unweighted: the solve
     Mat3 cov_middle = Mat3::Zero();  // eq. 46's middle term (FrameCovarianceSums::middle)
-    NormalEquations weighted;   // sum w s s^T etc.: the RMS residual
-    NormalEquations reduced;    // the same less the inclinometer block: the pool test
+    CenteredSums weighted;      // sum w s s^T etc.: the RMS residual
+    CenteredSums reduced;       // the same less the inclinometer block: the pool test
     Mat3 q_scaled = Mat3::Zero();  // the fault bound (integrity.hpp)
     double pl_fault_m = 0.0;    // the frame's own fault bound (pools of one frame)
     bool pl_available = true;
@@ -143,7 +144,7 @@ class FixPipeline {
   void to_geodetic(Fix& fix) const;
 
   PipelineConfig config_{};
-  double var_star_ = 0.0;
+  double var_star_ = 0.0, var_weight_ = 1.0;
   astro::ApparentPlace apparent_;
   astro::Refraction refraction_{astro::Atmosphere{}};
   ThresholdTable thresholds_;

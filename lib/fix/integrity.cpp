@@ -5,6 +5,7 @@
 #include "core/checked_inverse.hpp"
 #include "core/chi_square.hpp"
 #include "core/elevation_solver.hpp"
+#include "fix/centered_sums.hpp"
 
 namespace dss::fix {
 
@@ -49,20 +50,23 @@ double ThresholdTable::threshold(int dof) {
 
 namespace {
 
-// The weighted normal equations of a subset: sum w s s^T, sum w gamma s, sum w gamma^2.
-NormalEquations weighted_sums(const FrameRows& rows, RowMask use, double var_star) {
+Mat3 unweighted_normal(const FrameRows& rows, RowMask use);
+
+// The weighted sums of a subset about the subset's unweighted raw solution.
+CenteredSums weighted_sums(const FrameRows& rows, RowMask use, double var_star) {
   NormalEquations ne;
+  for (int i = 0; i < rows.n; ++i)
+    if (use >> i & 1u) ne.add(rows.s_f[static_cast<std::size_t>(i)], rows.gamma(i));
+  CenteredSums cs;
+  Mat3 inv;
+  double condition = 0.0;
+  if (checked_inverse_3x3(ne.h, 1e14, inv, condition) == Status::kOk) cs.ref = inv * ne.b;
   for (int i = 0; i < rows.n; ++i) {
     if (!(use >> i & 1u)) continue;
     const double gamma = rows.gamma(i);
-    const double w = star_weight(gamma, var_star);
-    const Vec3& s = rows.s_f[static_cast<std::size_t>(i)];
-    ne.h.noalias() += w * (s * s.transpose());
-    ne.b += (w * gamma) * s;
-    ne.gamma_sq += w * gamma * gamma;
-    ++ne.n_stars;
+    cs.add(rows.s_f[static_cast<std::size_t>(i)], gamma, star_weight(gamma, var_star));
   }
-  return ne;
+  return cs;
 }
 
 Mat3 unweighted_normal(const FrameRows& rows, RowMask use) {
@@ -80,18 +84,23 @@ bool well_conditioned(const FrameRows& rows, RowMask use, double max_condition) 
 
 }  // namespace
 
-TestResult frame_statistic(const FrameRows& rows, RowMask use, double var_star, bool unit_norm) {
-  TestResult r;
-  const NormalEquations ne = weighted_sums(rows, use, var_star);
-  r.dof = ne.n_stars - solve_parameters(unit_norm);
-  if (r.dof < 1) return r;
+bool minimise(const CenteredSums& s, bool unit_norm, double& cost) {
   GravitySolution sol;
   SolveOptions options;
   options.max_condition = 1e12;  // the weighted matrix only scores; geometry is checked apart
+  const NormalEquations ne = s.normal();
   const Status st = unit_norm ? solve_gravity_unit_norm(ne, options, sol) : solve_gravity(ne, options, sol);
-  if (st != Status::kOk) return r;
-  r.statistic = std::fmax(0.0, sol.cost);
-  r.computed = true;
+  if (st != Status::kOk) return false;
+  cost = std::fmax(0.0, s.cost(sol.g_f_raw));
+  return true;
+}
+
+TestResult frame_statistic(const FrameRows& rows, RowMask use, double var_star, bool unit_norm) {
+  TestResult r;
+  const CenteredSums cs = weighted_sums(rows, use, var_star);
+  r.dof = cs.n - solve_parameters(unit_norm);
+  if (r.dof < 1) return r;
+  r.computed = minimise(cs, unit_norm, r.statistic);
   return r;
 }
 
@@ -185,11 +194,11 @@ FaultBound fault_bound(const FrameRows& rows, RowMask use, double var_star, cons
                        const Vec3& north_m, const Vec3& east_m, const IntegrityConfig& config,
                        int pool_frames, double threshold) {
   FaultBound out;
-  const NormalEquations ne = weighted_sums(rows, use, var_star);
+  const CenteredSums ws = weighted_sums(rows, use, var_star);
   Mat3 a_inv;
   double condition = 0.0;
-  if (checked_inverse_3x3(ne.h, 1e14, a_inv, condition) != Status::kOk) return out;
-  const int n = ne.n_stars;
+  if (checked_inverse_3x3(ws.h, 1e14, a_inv, condition) != Status::kOk) return out;
+  const int n = ws.n;
   const double p = config.p_fault_per_star;
   const int frames = pool_frames < 1 ? 1 : pool_frames;
   const bool pairs = config.max_excluded >= 2 && frames == 1;

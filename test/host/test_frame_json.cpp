@@ -76,6 +76,7 @@ TEST(FrameStreamDecoder, FixStatusUnknownAndBadFrames) {
   host::FrameStreamDecoder d([&](const nlohmann::ordered_json& j) { lines.push_back(j); },
                              [&](std::uint64_t, const std::string& e) { errors.push_back(e); });
   d.push(stream.data(), stream.size());
+  d.finish();  // the last FIX waits for an INTEGRITY message that never comes
   ASSERT_EQ(lines.size(), 3u);
   const auto& f = lines[0];
   EXPECT_EQ(f["type"], "fix");

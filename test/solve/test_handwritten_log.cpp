@@ -15,19 +15,15 @@ TEST(HandwrittenLog, EveryLineGivesOneFixAndErrorsNameTheirLine) {
   EXPECT_FALSE(run.lines[0]["valid"].get<bool>());
   EXPECT_EQ(run.lines[0]["t"], "2021-06-01T04:12:00.250Z");
   EXPECT_NE(run.lines[0]["error"].get<std::string>().find("fewer than 3"), std::string::npos);
-  // Lines 2 and 3: four stars, a fix (the hand-made vectors do not belong to a real site).
+  // Lines 2 and 3: four stars whose hand-made vectors belong to no real site: their residuals
+  // disagree with the noise model, so the integrity test refuses them (docs/integrity.md; with
+  // four stars no exclusion is possible).
   for (int k : {1, 2}) {
     const auto& f = run.lines[static_cast<std::size_t>(k)];
-    ASSERT_TRUE(f["valid"].get<bool>()) << f.dump();
-    EXPECT_EQ(f["n_stars"], 4);
-    EXPECT_EQ(f["n_frames"], 1);
-    for (const char* key : {"lat_deg", "lon_deg", "sigma_geo_m", "cov_north_east_m2",
-                            "rms_residual_arcsec"}) {
-      EXPECT_TRUE(f.contains(key)) << key;
-    }
+    ASSERT_FALSE(f["valid"].get<bool>()) << f.dump();
+    EXPECT_EQ(f["integrity"], "test failed: no exclusion restores consistency");
+    EXPECT_NE(f["error"].get<std::string>().find("integrity"), std::string::npos);
   }
-  EXPECT_FALSE(run.lines[1].contains("heading_deg"));  // no q_si on line 2
-  EXPECT_TRUE(run.lines[2].contains("heading_deg"));
   // Line 4: ra without dec. Line 6: broken JSON. Line 7: hour 25. Line 8: no incl.
   EXPECT_NE(run.lines[3]["error"].get<std::string>().find("line 4: stars[0].ra and dec"),
             std::string::npos);
@@ -46,12 +42,14 @@ TEST(HandwrittenLog, PerOrientationPoolsTheFramesOfOrientation3) {
   const auto run = dss::test::run_dss("solve --log " + data + "/handwritten_log.jsonl --per-orientation");
   ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
   // 3 malformed, the orientation-less line 4... is malformed; orientation 3 (lines 1-3) and 4.
+  // Orientation 3 pools one frame of one star and the two inconsistent four-star frames: every
+  // frame is refused, so the pool is one invalid fix saying why.
   bool found = false;
   for (const auto& f : run.lines) {
-    if (f.value("valid", false) && f["n_frames"] == 3) {
+    if (f.value("integrity", "") == "test failed: no exclusion restores consistency" &&
+        f.value("t", "") == "2021-06-01T04:12:00.250Z") {
       found = true;
-      EXPECT_EQ(f["n_stars"], 9);
-      EXPECT_EQ(f["t"], "2021-06-01T04:12:00.750Z");  // mean time of the three frames
+      EXPECT_FALSE(f["valid"].get<bool>());
     }
   }
   EXPECT_TRUE(found) << run.stderr_text;

@@ -3,6 +3,7 @@
 // catalog hook for records without ra/dec.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include <nlohmann/json.hpp>
@@ -135,7 +136,7 @@ TEST(SolvePipeline, RecordsWithoutRaDecGoToTheLookupOrAreCounted) {
   const FixRecord fix = solve_one(f, c, o, &counters);
   EXPECT_LE(offset_m(fix, s).norm(), 1.0);
   EXPECT_EQ(counters.stars_unidentified, 0);
-  EXPECT_EQ(with_attitude, 20);  // both passes, q_si given
+  EXPECT_EQ(with_attitude, 10);  // one pass, q_si given
 }
 
 TEST(SolvePipeline, DiurnalIterationMattersAtTheTenMetreLevel) {
@@ -151,7 +152,7 @@ TEST(SolvePipeline, DiurnalIterationMattersAtTheTenMetreLevel) {
   EXPECT_GT(e_once, 3.0);  // the diurnal aberration (<= 0.32") left out
 }
 
-TEST(SolvePipeline, HostPoolingMatchesTheStarBatchPathAndTakesAnyNumberOfFrames) {
+TEST(SolvePipeline, PoolsOfAnyNumberOfFramesKeepEveryStar) {
   const test::GeneratedSite s = site();
   std::mt19937_64 rng(6);
   std::vector<ObservationFrame> frames;
@@ -164,22 +165,16 @@ TEST(SolvePipeline, HostPoolingMatchesTheStarBatchPathAndTakesAnyNumberOfFrames)
   std::vector<const ObservationFrame*> ptrs;
   for (const auto& f : frames) ptrs.push_back(&f);
   const Config c = config_for(s);
-  // Six frames (60 stars) both ways.
-  PipelineOptions host_path;
-  host_path.max_batch_stars = 0;
   const std::span<const ObservationFrame* const> six(ptrs.data(), 6);
-  const FixRecord a = solve_frames(six, c, {}), b = solve_frames(six, c, host_path);
-  ASSERT_TRUE(a.valid && b.valid);
-  EXPECT_NEAR(a.lat_deg, b.lat_deg, 1e-12);
-  EXPECT_NEAR(a.lon_deg, b.lon_deg, 1e-12);
-  EXPECT_NEAR(a.sigma_geo_m, b.sigma_geo_m, 1e-9 * a.sigma_geo_m);
-  EXPECT_NEAR(a.cov_north_east_m2[0][1], b.cov_north_east_m2[0][1], 1e-9 * a.sigma_geo_m * a.sigma_geo_m);
-  EXPECT_NEAR(a.rms_residual_arcsec, b.rms_residual_arcsec, 1e-9);
-  // Twenty frames (200 stars): beyond a StarBatch, still one solve.
+  const FixRecord a = solve_frames(six, c, {});
+  ASSERT_TRUE(a.valid) << a.error;
+  EXPECT_EQ(a.n_stars, 60);
+  // Twenty frames (200 stars): beyond the firmware's 16-frame ring, still every star.
   const FixRecord all = solve_frames(ptrs, c, {});
   ASSERT_TRUE(all.valid) << all.error;
   EXPECT_EQ(all.n_frames, 20);
   EXPECT_EQ(all.n_stars, 200);
   EXPECT_LE(offset_m(all, s).norm(), 1.0);
   EXPECT_LT(all.sigma_geo_m, a.sigma_geo_m);
+  EXPECT_NEAR(all.sigma_geo_m, a.sigma_geo_m * std::sqrt(6.0 / 20.0), 0.15 * a.sigma_geo_m);
 }
