@@ -178,3 +178,29 @@ TEST(OnePipeline, FaultsAreExcludedOrRefusedNeverValidAndWrong) {
     }
   }
 }
+
+TEST(OnePipeline, SixteenFramePoolKeepsEveryStarOfEveryFrame) {
+  std::mt19937_64 rng(14);
+  test::TestScene scene;
+  protocol::Settings single_settings, pool_settings;
+  pool_settings.batch.frames_per_fix = 16;
+  firmware::FixEngine single, pooled;
+  single.configure(single_settings);
+  pooled.configure(pool_settings);
+  protocol::FixMessage one, pool;
+  bool done = false;
+  for (int k = 0; k < 16; ++k) {
+    const st16rt::TrackerResult r = scene.tracker(scene.t0_utc_us + 500000LL * k, rng);
+    const firmware::InclinometerSample s = scene.inclinometer(rng);
+    ASSERT_TRUE(single.add_frame(r, s, {}, one));
+    done = pooled.add_frame(r, s, {}, pool);
+    EXPECT_EQ(done, k == 15);
+  }
+  ASSERT_TRUE(pool.flags & protocol::kFixValid);
+  EXPECT_EQ(pooled.last_integrity().n_stars, 160);  // 16 frames of 10 stars: no cap
+  EXPECT_EQ(pool.n_stars, 160);
+  EXPECT_EQ(pool.n_frames, 16);
+  // Star noise averages down by sqrt(16); each frame's inclinometer error too (independent).
+  EXPECT_NEAR(pool.sigma_geo_m, one.sigma_geo_m / 4.0f, 0.1f * one.sigma_geo_m / 4.0f);
+  EXPECT_TRUE(pooled.last_integrity().flags & protocol::kIntegrityPlAvailable);
+}

@@ -142,6 +142,10 @@ def main():
         dn, de = ne_error_m(f[0]['lat_deg'], f[0]['lon_deg'], LAT0, LON0)
         check('S5b dropping pmra/pmdec/plx of S5 changes the fix (fields are used)', math.hypot(dn, de) > 50,
               'dN=%.1f dE=%.1f' % (dn, de))
+    elif f and 'integrity' in f[0].get('error', ''):
+        # 84" of missing motion per star: the residuals disagree with the noise model and the
+        # integrity test (docs/integrity.md) refuses the fix -- the fields are used.
+        check('S5b dropping pmra/pmdec/plx of S5 changes the fix (refused by the integrity test)', True)
     else:
         check('S5b dropping pmra/pmdec/plx of S5 changes the fix', False, str(f)[:300])
 
