@@ -22,12 +22,7 @@ const astro::LeapSecondTable& leaps(const PipelineConfig& c) {
   return c.leap_seconds ? *c.leap_seconds : astro::LeapSecondTable::builtin();
 }
 
-// The frame's own raw solution (the reference of its centred sums), zero when singular.
-Vec3 raw_solution(const NormalEquations& ne) {
-  Mat3 inv;
-  double condition = 0.0;
-  return checked_inverse_3x3(ne.h, 1e14, inv, condition) == Status::kOk ? Vec3(inv * ne.b) : Vec3::Zero();
-}
+
 
 }  // namespace
 
@@ -50,6 +45,7 @@ Status FixPipeline::configure(const PipelineConfig& config) {
   var_weight_ = var_star_ > 0.0 ? var_star_ : 1.0;  // the sums' weights need a scale
   refraction_ = astro::Refraction(config.atmosphere);
   thresholds_.configure(config.integrity.p_false_alarm);
+  missed_ = MissedDetection{};
   astro_valid_ = false;
   have_first_ = false;
   same_readings_ = 0;
@@ -178,11 +174,11 @@ bool FixPipeline::refuse_duplicates(FrameOutcome& out) const {
   for (int i = 0; i < rows_.n; ++i) {
     for (int j = i + 1; j < rows_.n; ++j) {
       const auto ii = static_cast<std::size_t>(i), jj = static_cast<std::size_t>(j);
-      if ((rows_.s_s[ii] - rows_.s_s[jj]).norm() < kSameVector) {
+      if ((rows_.s_s[ii] - rows_.s_s[jj]).squaredNorm() < kSameVector * kSameVector) {
         out.integrity = Integrity::kStuckVectors;
         return true;
       }
-      if ((rows_.s_f[ii] - rows_.s_f[jj]).norm() < kSameVector) {
+      if ((rows_.s_f[ii] - rows_.s_f[jj]).squaredNorm() < kSameVector * kSameVector) {
         out.integrity = Integrity::kDuplicateStar;
         return true;
       }
@@ -200,13 +196,13 @@ void FixPipeline::recentre_observer() {
   SolveOptions options;
   options.max_condition = config_.max_condition;
   if (solve_gravity(ne, options, sol) != Status::kOk) return;
+  // The chord between the two verticals is their angle to 1e-7 relative here.
+  if (has_observer_ && (sol.g_f - observer_g_f_).squaredNorm() <= kRecentreRad * kRecentreRad) return;
   const GeoAngles ll = lat_lon_from_gravity_f(sol.g_f);
-  if (has_observer_ &&
-      great_circle_rad(ll.lat_rad, ll.lon_rad, observer_lat_rad_, observer_lon_rad_) <= kRecentreRad)
-    return;
   if (apparent_.set_observer(ll.lat_rad, ll.lon_rad, config_.h_m) != Status::kOk) return;
   observer_lat_rad_ = ll.lat_rad;
   observer_lon_rad_ = ll.lon_rad;
+  observer_g_f_ = sol.g_f;
   has_observer_ = true;
   for (int i = 0; i < rows_.n; ++i)
     rows_.s_f[static_cast<std::size_t>(i)] = apparent_.star_f(places_[static_cast<std::size_t>(i)]);
@@ -266,7 +262,10 @@ void FixPipeline::fill_slot(Slot& slot, RowMask use, const FrameOutcome& outcome
   cov.g_s = rows_.g_s;
   for (int i = 0; i < rows_.n; ++i)
     if (use >> i & 1u) slot.ne.add(rows_.s_f[static_cast<std::size_t>(i)], rows_.gamma(i));
-  slot.weighted.ref = raw_solution(slot.ne);
+  Mat3 h_inv;
+  double condition = 0.0;
+  const bool solvable = checked_inverse_3x3(slot.ne.h, 1e14, h_inv, condition) == Status::kOk;
+  slot.weighted.ref = solvable ? Vec3(h_inv * slot.ne.b) : Vec3::Zero();
   // Woodbury pieces in F_S, with the residuals about the reference: C = sum w s_S s_S^T,
   // u = sum w r s_S, and sum w s_S s_F^T.
   Mat3 c_ss = Mat3::Zero(), cross = Mat3::Zero();
@@ -299,10 +298,7 @@ void FixPipeline::fill_slot(Slot& slot, RowMask use, const FrameOutcome& outcome
   slot.reduced.c -= u.dot(m * u);
   // The fault part of the protection level, in the frame's own geometry.
   slot.pl_available = outcome.integrity != Integrity::kUnavailable;
-  Mat3 h_inv;
-  double condition = 0.0;
-  if (!slot.pl_available ||
-      checked_inverse_3x3(slot.ne.h, config_.max_condition, h_inv, condition) != Status::kOk) {
+  if (!slot.pl_available || !solvable || condition > config_.max_condition) {
     slot.pl_available = false;
     return;
   }
@@ -313,7 +309,8 @@ void FixPipeline::fill_slot(Slot& slot, RowMask use, const FrameOutcome& outcome
   const Vec3 east_m = prime_vertical_radius_m(kWgs84, ll.lat_rad) * c_ft.col(1);
   const int dof = popcount(use) - solve_parameters(config_.unit_norm);
   const FaultBound fb = fault_bound(rows_, use, var_star_, h_inv, north_m, east_m,
-                                    config_.integrity, pool_frames, thresholds_.threshold(dof));
+                                    config_.integrity, pool_frames, thresholds_.threshold(dof),
+                                    missed_);
   slot.pl_fault_m = fb.pl_fault_m;
   slot.q_scaled = fb.q_scaled;
 }

@@ -148,12 +148,14 @@ class FixPipeline {
   astro::ApparentPlace apparent_;
   astro::Refraction refraction_{astro::Atmosphere{}};
   ThresholdTable thresholds_;
+  MissedDetection missed_;
   bool astro_valid_ = false;
   astro::UtcTime astro_full_t_{}, astro_now_t_{};
   bool have_first_ = false;
   std::int32_t first_tai_minus_utc_s_ = 0;
   bool has_observer_ = false;
   double observer_lat_rad_ = 0.0, observer_lon_rad_ = 0.0;
+  Vec3 observer_g_f_ = Vec3::Zero();
 
   // Inclinometer frozen check.
   InclinometerReading last_reading_{};

@@ -190,62 +190,76 @@ double missed_noncentrality_root(double threshold, double p_missed) {
   return std::fmax(0.0, std::sqrt(threshold) - normal_quantile(p_missed));
 }
 
-FaultBound fault_bound(const FrameRows& rows, RowMask use, double var_star, const Mat3& h_inv,
-                       const Vec3& north_m, const Vec3& east_m, const IntegrityConfig& config,
-                       int pool_frames, double threshold) {
-  FaultBound out;
-  const CenteredSums ws = weighted_sums(rows, use, var_star);
-  Mat3 a_inv;
-  double condition = 0.0;
-  if (checked_inverse_3x3(ws.h, 1e14, a_inv, condition) != Status::kOk) return out;
-  const int n = ws.n;
-  const double p = config.p_fault_per_star;
-  const int frames = pool_frames < 1 ? 1 : pool_frames;
-  const bool pairs = config.max_excluded >= 2 && frames == 1;
-  const double n_single = static_cast<double>(n) * frames;
+void MissedDetection::update(double threshold, int n, int pool_frames, const IntegrityConfig& c) {
+  if (n == n_ && pool_frames == frames_ && threshold == threshold_) return;
+  n_ = n;
+  frames_ = pool_frames;
+  threshold_ = threshold;
+  const double p = c.p_fault_per_star;
+  pairs = c.max_excluded >= 2 && pool_frames == 1;
+  const double n_single = static_cast<double>(n) * pool_frames;
   const double n_pair = pairs ? 0.5 * n * (n - 1) : 0.0;
   const double hypotheses = n_single + n_pair;
-  const double risk = 0.5 * config.integrity_risk;  // the other half: fault-free
-  const double mu_single = missed_noncentrality_root(threshold, risk / (hypotheses * p));
-  const double mu_pair = missed_noncentrality_root(threshold, risk / (hypotheses * p * p));
+  const double risk = 0.5 * c.integrity_risk;  // the other half: fault-free
+  mu_single = missed_noncentrality_root(threshold, risk / (hypotheses * p));
+  mu_pair = pairs ? missed_noncentrality_root(threshold, risk / (hypotheses * p * p)) : 0.0;
+}
+
+FaultBound fault_bound(const FrameRows& rows, RowMask use, double var_star, const Mat3& h_inv,
+                       const Vec3& north_m, const Vec3& east_m, const IntegrityConfig& config,
+                       int pool_frames, double threshold, MissedDetection& md) {
+  FaultBound out;
+  Mat3 a = Mat3::Zero();
+  int n = 0;
+  for (int i = 0; i < rows.n; ++i) {
+    if (!(use >> i & 1u)) continue;
+    const Vec3& s = rows.s_f[static_cast<std::size_t>(i)];
+    a.noalias() += star_weight(rows.gamma(i), var_star) * (s * s.transpose());
+    ++n;
+  }
+  Mat3 a_inv;
+  double condition = 0.0;
+  if (checked_inverse_3x3(a, 1e14, a_inv, condition) != Status::kOk) return out;
+  const int frames = pool_frames < 1 ? 1 : pool_frames;
+  md.update(threshold, n, frames, config);
   // Per star: the horizontal error per unit fault (h_i, metres) and the test's information
   // about it, q_i = w_i - w_i^2 s_i^T A^-1 s_i (the diagonal of W - W S A^-1 S^T W).
-  std::array<Vec2, kMaxRowsPerFrame> h{};
-  std::array<double, kMaxRowsPerFrame> q{}, w{};
+  std::array<Vec2, kMaxRowsPerFrame> h;
+  std::array<Vec3, kMaxRowsPerFrame> a_inv_s;
+  std::array<double, kMaxRowsPerFrame> q, w, hh;
   for (int i = 0; i < rows.n; ++i) {
     if (!(use >> i & 1u)) continue;
     const auto ii = static_cast<std::size_t>(i);
     const Vec3& s = rows.s_f[ii];
     w[ii] = star_weight(rows.gamma(i), var_star);
-    q[ii] = std::fmax(w[ii] - w[ii] * w[ii] * s.dot(a_inv * s), 1e-300);
+    a_inv_s[ii] = a_inv * s;
+    q[ii] = std::fmax(w[ii] - w[ii] * w[ii] * s.dot(a_inv_s[ii]), 1e-300);
     const Vec3 d = h_inv * s;
     h[ii] = Vec2(north_m.dot(d), east_m.dot(d));
-    const double slope = h[ii].norm() / std::sqrt(q[ii]);
-    out.pl_fault_m = std::fmax(out.pl_fault_m, slope * mu_single);
-    out.q_scaled.noalias() += (mu_single * mu_single / q[ii]) * (s * s.transpose());
+    hh[ii] = h[ii].squaredNorm();
+    out.pl_fault_m = std::fmax(out.pl_fault_m, std::sqrt(hh[ii] / q[ii]) * md.mu_single);
+    if (frames > 1) out.q_scaled.noalias() += (md.mu_single * md.mu_single / q[ii]) * (s * s.transpose());
   }
-  if (!pairs || mu_pair <= 0.0) return out;
+  if (!md.pairs || md.mu_pair <= 0.0) return out;
+  double top_max = 0.0;
   for (int i = 0; i < rows.n; ++i) {
     if (!(use >> i & 1u)) continue;
+    const auto ii = static_cast<std::size_t>(i);
     for (int j = i + 1; j < rows.n; ++j) {
       if (!(use >> j & 1u)) continue;
-      const auto ii = static_cast<std::size_t>(i), jj = static_cast<std::size_t>(j);
+      const auto jj = static_cast<std::size_t>(j);
       // Largest |F b|^2 / (b^T Q b) over the pair's fault vectors b: the top eigenvalue of
-      // Q^-1 F^T F (2 x 2).
-      Mat2 qm;
-      const double qij = -w[ii] * w[jj] * rows.s_f[ii].dot(a_inv * rows.s_f[jj]);
-      qm << q[ii], qij, qij, q[jj];
-      Mat2 f;
-      f.col(0) = h[ii];
-      f.col(1) = h[jj];
-      const double det = qm.determinant();
-      if (!(det > 0.0)) continue;
-      const Mat2 m = qm.inverse() * (f.transpose() * f);
-      const double tr = m.trace(), dm = m.determinant();
-      const double top = 0.5 * tr + std::sqrt(std::fmax(0.0, 0.25 * tr * tr - dm));
-      out.pl_fault_m = std::fmax(out.pl_fault_m, std::sqrt(top) * mu_pair);
+      // Q^-1 F^T F (2 x 2), F = [h_i h_j], Q the pair's block of W - W S A^-1 S^T W.
+      const double qij = -w[ii] * w[jj] * rows.s_f[ii].dot(a_inv_s[jj]);
+      const double det_q = q[ii] * q[jj] - qij * qij;
+      if (!(det_q > 0.0)) continue;
+      const double hij = h[ii].dot(h[jj]);
+      const double tr = (q[jj] * hh[ii] - 2.0 * qij * hij + q[ii] * hh[jj]) / det_q;
+      const double det_m = (hh[ii] * hh[jj] - hij * hij) / det_q;
+      top_max = std::fmax(top_max, 0.5 * tr + std::sqrt(std::fmax(0.0, 0.25 * tr * tr - det_m)));
     }
   }
+  out.pl_fault_m = std::fmax(out.pl_fault_m, std::sqrt(top_max) * md.mu_pair);
   return out;
 }
 

@@ -106,12 +106,22 @@ struct FaultBound {
   double pl_fault_m = 0.0;  // max over hypotheses of slope * sqrt(lambda)
   Mat3 q_scaled = Mat3::Zero();  // sum_i lambda s_i s_i^T / q_i: the pool's bound (see pool)
 };
+// The non-centralities of the hypotheses for a frame of n stars (remembered: warm fixes of the
+// same star count do not recompute the quantiles).
+struct MissedDetection {
+  double mu_single = 0.0, mu_pair = 0.0;
+  bool pairs = false;
+  void update(double threshold, int n, int pool_frames, const IntegrityConfig& config);
+ private:
+  int n_ = -1, frames_ = -1;
+  double threshold_ = -1.0;
+};
 // g_f: the solution; north_m/east_m: the local north and east unit vectors scaled by the
 // radii of curvature (metres per radian); h_inv: (S_F^T S_F)^-1 of the used rows; pool_frames:
 // frames the fix will pool (the hypotheses are shared out over all their stars).
 FaultBound fault_bound(const FrameRows& rows, RowMask use, double var_star, const Mat3& h_inv,
                        const Vec3& north_m, const Vec3& east_m, const IntegrityConfig& config,
-                       int pool_frames, double threshold);
+                       int pool_frames, double threshold, MissedDetection& md);
 
 // Fault-free horizontal bound: k(risk) times the major-axis sigma of the north/east covariance.
 double fault_free_bound_m(const Mat2& cov_north_east_m2, double integrity_risk);
