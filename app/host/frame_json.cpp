@@ -222,6 +222,10 @@ nlohmann::ordered_json settings_to_json(const protocol::Settings& s) {
                     {"incl_temp_min_c", in.incl_temp_min_c},
                     {"incl_temp_max_c", in.incl_temp_max_c},
                     {"incl_frozen_frames", in.incl_frozen_frames}};
+  j["nmea"] = {{"enabled", s.nmea.enabled != 0},
+               {"talker", std::string{static_cast<char>(s.nmea.talker[0]), static_cast<char>(s.nmea.talker[1])}},
+               {"sentences", s.nmea.sentences},
+               {"every_nth", s.nmea.every_nth}};
   return j;
 }
 
@@ -286,10 +290,13 @@ void FrameStreamDecoder::handle(const protocol::Frame& f) {
       FixMessage m;
       if (!decode_fix(f.payload, f.payload_size, m)) return bad("FIX");
       ++counts_.fixes;
+      FixMessage shown = m;
       if (const char* why = implausible_fix(m)) {
         ++counts_.implausible_fixes;
         if (on_error_) on_error_(offset_, why);
+        shown.flags = static_cast<std::uint16_t>(shown.flags & ~kFixValid);
       }
+      if (on_fix) on_fix(shown);
       pending_fix_ = fix_to_json(m, f.sequence);
       pending_seq_ = f.sequence;
       return;
