@@ -82,6 +82,19 @@ struct NmeaSettings {
   std::uint8_t every_nth = 1;                // sentences for every n-th FIX frame
 };
 
+// docs/integrity.md: the chi-square test, exclusion, protection level, the systematic floor and
+// the inclinometer checks.
+struct IntegritySettings {
+  double p_false_alarm = 1e-3;
+  double integrity_risk = 1e-7;
+  double p_fault_per_star = 1e-3;
+  std::uint8_t max_excluded = 2;
+  double sigma_floor_arcsec = 0.0;     // common to every frame of one orientation
+  double incl_temp_min_c = -40.0;      // the calibrated temperature range
+  double incl_temp_max_c = 85.0;
+  std::uint8_t incl_frozen_frames = 0; // identical readings in a row that mean frozen (0: off)
+};
+
 struct Settings {
   CalibrationSettings calibration;
   std::uint8_t calibration_set = 0;  // 0 until a calibration is accepted (FIX flag bit 2)
@@ -93,6 +106,7 @@ struct Settings {
   BatchSettings batch;
   LimitSettings limits;
   NmeaSettings nmea;  // layout 2
+  IntegritySettings integrity;  // layout 3
 };
 
 // Field lists. V provides f64(double&, lo, hi), u8(std::uint8_t&, lo, hi) and
@@ -161,6 +175,17 @@ constexpr void visit_fields(NmeaSettings& n, V& v) {
   v.u8(n.every_nth, 1, 255);
 }
 template <class V>
+constexpr void visit_fields(IntegritySettings& i, V& v) {
+  v.f64(i.p_false_alarm, 1e-9, 0.5);
+  v.f64(i.integrity_risk, 1e-12, 0.5);
+  v.f64(i.p_fault_per_star, 1e-9, 0.5);
+  v.u8(i.max_excluded, 0, 4);
+  v.f64(i.sigma_floor_arcsec, 0.0, 600.0);
+  v.f64(i.incl_temp_min_c, -150.0, 150.0);
+  v.f64(i.incl_temp_max_c, -150.0, 150.0);
+  v.u8(i.incl_frozen_frames, 0, 255);
+}
+template <class V>
 constexpr void visit_fields(Settings& s, V& v) {
   visit_fields(s.calibration, v);
   v.u8(s.calibration_set, 0, 1);
@@ -172,6 +197,7 @@ constexpr void visit_fields(Settings& s, V& v) {
   visit_fields(s.batch, v);
   visit_fields(s.limits, v);
   visit_fields(s.nmea, v);
+  visit_fields(s.integrity, v);
 }
 
 // Serialises fields in list order (little-endian, f64 as IEEE 754 binary64).
@@ -249,6 +275,9 @@ constexpr int encoded_size() {
 // C_SA must be a proper rotation: C C^T = I to 1e-6 and det C > 0.
 bool is_rotation(const MountSettings& m);
 
+// Fields in range but not together: C_SA not a rotation, the temperature range empty.
+bool settings_consistent(const Settings& s);
+
 // Every field in range and C_SA a rotation (settings from storage are checked like commands).
 bool settings_valid(const Settings& s);
 
@@ -262,8 +291,8 @@ bool read_settings(const std::uint8_t* data, std::size_t n, Settings& out);
 // of visit_fields), so the bytes of layout k are a prefix of those of layout k + 1. To add a
 // group: append it, bump kSettingsLayout, append its byte count to kLayoutBytes.
 //   1: calibration ... limits (334 bytes)   2: + nmea (5 bytes)
-inline constexpr std::uint16_t kSettingsLayout = 2;
-inline constexpr int kLayoutBytes[kSettingsLayout + 1] = {0, 334, 339};
+inline constexpr std::uint16_t kSettingsLayout = 3;
+inline constexpr int kLayoutBytes[kSettingsLayout + 1] = {0, 334, 339, 389};
 static_assert(kLayoutBytes[kSettingsLayout] == encoded_size<Settings>(),
               "a group was added to Settings: bump kSettingsLayout and extend kLayoutBytes");
 

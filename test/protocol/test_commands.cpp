@@ -157,7 +157,8 @@ TEST(Settings, GroupSizesAreThoseOfProtocolMd) {
   EXPECT_EQ(encoded_size<LimitSettings>(), 32);
   EXPECT_EQ(encoded_size<DeflectionSettings>(), 16);
   EXPECT_EQ(encoded_size<NmeaSettings>(), 5);
-  EXPECT_EQ(encoded_size<Settings>(), 339);
+  EXPECT_EQ(encoded_size<IntegritySettings>(), 50);
+  EXPECT_EQ(encoded_size<Settings>(), 389);
 }
 
 TEST(Commands, SetNmeaChecksEveryField) {
