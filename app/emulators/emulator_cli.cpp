@@ -41,6 +41,9 @@ void add_emulator_options(CLI::App& app, EmulatorOptions& o) {
       ->check(CLI::Range(0, 1000000));
   app.add_option("--truncate", f.truncate_reply, "probability a reply is cut short")->check(CLI::Range(0.0, 1.0));
   app.add_option("--garbage", f.garbage_reply, "probability of wrong-baud garbage before a reply")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--noise-prefix", f.noise_prefix,
+                 "probability a reply is preceded by a garbage line and a truncated copy of itself")
+      ->check(CLI::Range(0.0, 1.0));
   app.add_option("--stall", f.stall_reply, "probability a reply is held back --stall-us")->check(CLI::Range(0.0, 1.0));
   app.add_option("--stall-us", f.stall_us, "length of a stall");
   app.add_option("--ignore", f.ignore_request, "probability a request is never answered")->check(CLI::Range(0.0, 1.0));
@@ -96,11 +99,11 @@ int run_emulator(const char* name, Device& device, const EmulatorOptions& o,
   std::fprintf(stderr,
                "{\"emulator\":\"%s\",\"requests\":%u,\"readings_sent\":%u,\"bytes_in\":%llu,\"bytes_out\":%llu,"
                "\"faults\":{\"bytes_dropped\":%u,\"bytes_flipped\":%u,\"replies_truncated\":%u,"
-               "\"garbage_bursts\":%u,\"stalls\":%u,\"requests_ignored\":%u,\"naks\":%u,\"disconnects\":%u}",
+               "\"garbage_bursts\":%u,\"noise_prefixes\":%u,\"stalls\":%u,\"requests_ignored\":%u,\"naks\":%u,\"disconnects\":%u}",
                name, device.requests, device.readings_sent,
                static_cast<unsigned long long>(runner.bytes_in()),
                static_cast<unsigned long long>(runner.bytes_out()), f.bytes_dropped, f.bytes_flipped,
-               f.replies_truncated, f.garbage_bursts, f.stalls, f.requests_ignored, f.naks, f.disconnects);
+               f.replies_truncated, f.garbage_bursts, f.noise_prefixes, f.stalls, f.requests_ignored, f.naks, f.disconnects);
   if (report_extra) report_extra(stderr);
   std::fprintf(stderr, "}\n");
   return 0;

@@ -23,6 +23,17 @@ std::vector<std::uint8_t> FaultInjector::corrupt(std::span<const std::uint8_t> r
   if (roll(cfg_.garbage_reply, counters_.garbage_bursts)) {
     out = wrong_baud_garbage(std::uniform_int_distribution<std::size_t>(4, 40)(rng_));
   }
+  // The copy loses at least its last three bytes (a line's last character and CR LF, a frame's
+  // CRC byte and delimiter), so it never passes for the whole reply.
+  if (reply.size() > 3 && roll(cfg_.noise_prefix, counters_.noise_prefixes)) {
+    const std::uint8_t close = reply.back();
+    const auto noise = wrong_baud_garbage(std::uniform_int_distribution<std::size_t>(4, 40)(rng_));
+    out.insert(out.end(), noise.begin(), noise.end());
+    out.push_back(close);
+    const auto cut = static_cast<std::ptrdiff_t>(std::uniform_int_distribution<std::size_t>(1, reply.size() - 3)(rng_));
+    out.insert(out.end(), reply.begin(), reply.begin() + cut);
+    out.push_back(close);
+  }
   std::size_t n = reply.size();
   if (n > 1 && roll(cfg_.truncate_reply, counters_.replies_truncated))
     n = std::uniform_int_distribution<std::size_t>(1, n - 1)(rng_);

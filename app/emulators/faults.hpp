@@ -1,7 +1,8 @@
 #pragma once
 // Fault injection on an emulated sensor's wire (device -> host), seeded and reproducible:
 // dropped and flipped bytes, truncated replies, stalls, ignored requests, bursts of the garbage a
-// wrong-baud link produces, NAKs (tracker) and disconnects. Every fault injected is counted, so a
+// wrong-baud link produces, garbage lines and truncated copies ahead of a reply, NAKs (tracker) and
+// disconnects. Every fault injected is counted, so a
 // test can check that the driver reported each one.
 #include <cstdint>
 #include <random>
@@ -15,6 +16,10 @@ struct FaultConfig {
   double flip_byte = 0.0;        // per byte: one random bit
   double truncate_reply = 0.0;   // per reply: cut at a random point
   double garbage_reply = 0.0;    // per reply: 4-40 bytes of wrong-baud garbage before it
+  // per reply: a garbage line and a truncated copy of the reply before it, each closed with the
+  // reply's last byte (LF of a text line, the delimiter of a frame): what a noisy line and a unit
+  // reset mid-reply produce
+  double noise_prefix = 0.0;
   double stall_reply = 0.0;      // per reply: held back stall_us
   std::uint64_t stall_us = 1'000'000;
   double ignore_request = 0.0;   // per request: never answered
@@ -24,7 +29,7 @@ struct FaultConfig {
   std::uint64_t seed = 7;
 
   bool any() const {
-    return drop_byte > 0 || flip_byte > 0 || truncate_reply > 0 || garbage_reply > 0 ||
+    return drop_byte > 0 || flip_byte > 0 || truncate_reply > 0 || garbage_reply > 0 || noise_prefix > 0 ||
            stall_reply > 0 || ignore_request > 0 || nak_reply > 0 || disconnect_reply > 0;
   }
 };
@@ -34,6 +39,7 @@ struct FaultCounters {
   std::uint32_t bytes_flipped = 0;
   std::uint32_t replies_truncated = 0;
   std::uint32_t garbage_bursts = 0;
+  std::uint32_t noise_prefixes = 0;
   std::uint32_t stalls = 0;
   std::uint32_t requests_ignored = 0;
   std::uint32_t naks = 0;

@@ -2,9 +2,10 @@
 // Polled, non-blocking driver for the Tuff Tilt Digital ("D801") inclinometer. Start-up sequence
 // (again after every reconnection): drop stale input, echo off, polled mode (XYC-OFF), output
 // format (XDR by default: it has a checksum), a settling gap; then one XY request every period_us.
-// poll(now_us) never blocks. A request is retried at most max_retries times (on timeout, an ERR
-// reply, or a reply that fails its checksum / format / range checks); after that the reading is
-// reported lost (D801DriverEvent::kLost).
+// poll(now_us) never blocks. A request is answered by the first line that parses as a valid
+// reading before its deadline; damaged lines (checksum, format, range), garbage and echoes are
+// counted and the wait goes on. A request is retried at most max_retries times (on timeout or an
+// ERR reply); after that the reading is reported lost (D801DriverEvent::kLost).
 //
 // Accounting the tests rely on: counters().requests == readings + lost + (busy() ? 1 : 0).
 // The line parser's counters are in counters().line.
@@ -35,7 +36,7 @@ struct D801DriverCounters {
   std::uint32_t lost = 0;
   std::uint32_t retries = 0;
   std::uint32_t timeouts = 0;
-  std::uint32_t rejected_replies = 0;  // ERR, checksum, format or range failure of an awaited reply
+  std::uint32_t rejected_replies = 0;  // awaited lines that were ERR (ends the attempt) or failed checksum / format / range
   std::uint32_t unsolicited = 0;       // stale readings: none was asked for (late reply, continuous mode)
   std::uint32_t startups = 0;
   std::uint32_t write_errors = 0;
@@ -145,16 +146,20 @@ void D801Driver<Port>::on_event(D801Event e, std::uint64_t now_us) {
       cycle_.deliver(now_us, timing());
       event_ = D801DriverEvent::kReading;
       return;
-    case D801Event::kErrorReply:
-    case D801Event::kChecksumError:
-    case D801Event::kFormatError:
-    case D801Event::kOutOfRange:
+    case D801Event::kErrorReply:  // the unit's own answer to this request: retry at once
       if (awaiting) {
         ++counters_.rejected_replies;
         attempt_failed(now_us);
       }
       return;
-    default:  // echo, garbage, overlong, nothing: the real reply may still come
+    case D801Event::kChecksumError:
+    case D801Event::kFormatError:
+    case D801Event::kOutOfRange:
+      // A damaged or truncated line (noise, a unit reset mid-line) is not the unit's answer: the
+      // intact reply may follow, so the wait goes on until the deadline.
+      if (awaiting) ++counters_.rejected_replies;
+      return;
+    default:  // echo, garbage, overlong, nothing: counted by the parser; the reply may still come
       return;
   }
 }

@@ -49,14 +49,18 @@ bool valid_serial(const Field& f) {
   });
 }
 
+// A degree or temperature field as the unit prints it: "%07.3f" (d801_wire.hpp). The fixed shape
+// makes a dropped digit a format error: the XOR checksum misses two dropped equal characters.
+bool fixed_decimal(const Field& f, double& out) {
+  if (f.n != wire::kFixedFieldChars || f.p[f.n - 1 - wire::kFixedFieldDecimals] != '.') return false;
+  return parse_decimal(f.p, f.n, out);
+}
+
 // An angle field with its unit letter (D degrees, M microradians).
 bool angle_deg(const Field& value, const Field& unit, double& out) {
   double v = 0.0;
+  if (unit.is("D")) return fixed_decimal(value, out);
   if (!parse_decimal(value.p, value.n, v)) return false;
-  if (unit.is("D")) {
-    out = v;
-    return true;
-  }
   if (unit.is("M")) {
     out = v * wire::kDegPerMicroradian;
     return true;
@@ -133,8 +137,8 @@ D801Event D801Parser::accept(double x, double y, double t, D801Format f, const c
 D801Event D801Parser::parse_sim(const char* s, std::size_t n) {
   std::array<Field, kMaxFields> f{};
   double x = 0, y = 0, t = 0;
-  if (split(s + 1, n - 1, f) != 4 || !parse_decimal(f[0].p, f[0].n, x) ||
-      !parse_decimal(f[1].p, f[1].n, y) || !parse_decimal(f[2].p, f[2].n, t) || !valid_serial(f[3])) {
+  if (split(s + 1, n - 1, f) != 4 || !fixed_decimal(f[0], x) || !fixed_decimal(f[1], y) ||
+      !fixed_decimal(f[2], t) || !valid_serial(f[3])) {
     ++counters_.format_errors;
     return D801Event::kFormatError;
   }
@@ -157,7 +161,7 @@ D801Event D801Parser::parse_xdr(const char* s, std::size_t n) {
   if (nf != 13 || !f[0].is("YXXDR") || !f[1].is("A") || !f[4].is("N") || !f[5].is("A") ||
       !f[8].is("E") || !f[9].is("C") || !f[11].is("C") || f[12].n < 3 || f[12].p[0] != 'T' ||
       f[12].p[1] != '-' || !angle_deg(f[2], f[3], y) || !angle_deg(f[6], f[7], x) ||
-      !parse_decimal(f[10].p, f[10].n, t) || !valid_serial({f[12].p + 2, f[12].n - 2})) {
+      !fixed_decimal(f[10], t) || !valid_serial({f[12].p + 2, f[12].n - 2})) {
     ++counters_.format_errors;
     return D801Event::kFormatError;
   }

@@ -22,6 +22,9 @@
 // [assumed] Range: the sensor's ±50° span is enforced on both axes; a reading beyond it is
 //   reported out of range, not delivered. Temperature plausible within [-55, +125] degC.
 // [assumed] A reply line is at most kMaxLine characters (the longest XDR line is ~60).
+// [assumed] Angles in degrees and the temperature are printed "%07.3f" (sign or leading zero, two
+//   digits, three decimals), as in every published example; a field of another shape is a format
+//   error. Microradian values are taken as any decimal.
 //
 // Integrity: the SIM format carries no checksum, so a flipped digit cannot be detected; the
 // driver selects XDR at start-up by default for that reason.
@@ -49,6 +52,9 @@ inline constexpr const char* kErrorPrefix = "ERR";
 inline constexpr std::size_t kMaxLine = 96;
 inline constexpr std::size_t kMaxCommand = 32;
 inline constexpr std::size_t kMaxSerial = 15;
+
+inline constexpr std::size_t kFixedFieldChars = 7;     // "-00.920", "030.045"
+inline constexpr std::size_t kFixedFieldDecimals = 3;
 
 inline constexpr double kRangeDeg = 50.0;
 inline constexpr double kMinTempC = -55.0, kMaxTempC = 125.0;

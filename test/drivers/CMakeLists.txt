@@ -31,3 +31,12 @@ target_include_directories(dss_driver_tests PRIVATE ${PROJECT_SOURCE_DIR}/hal)
 add_test(NAME drivers.probe_against_emulators
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/probe_cli_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(drivers.probe_against_emulators PROPERTIES LABELS unit TIMEOUT 60)
+
+# Readings delivered against byte-error rate (scripts/noise-sweep plots it): nothing wrong is ever
+# delivered, and a clean link delivers every reading.
+add_executable(dss_noise_sweep noise_sweep.cpp)
+target_link_libraries(dss_noise_sweep PRIVATE dss_drivers dss_emulators dss_hal_fake dss_warnings)
+add_test(NAME drivers.noise_sweep_delivers_nothing_wrong
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/noise-sweep --bin ${CMAKE_BINARY_DIR}/bin
+          --requests 300 --no-figure)
+set_tests_properties(drivers.noise_sweep_delivers_nothing_wrong PROPERTIES LABELS unit TIMEOUT 120)

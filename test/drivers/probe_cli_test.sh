@@ -45,6 +45,23 @@ assert c["results"] == 3 and c["lost"] == 0, c
 print("probe against emulators: ok")
 PY
 
+# A noisy line: every reply preceded by a garbage line and a truncated copy of the reading. Every
+# reading is still delivered, none lost, none retried, none dropped as unsolicited.
+"$bin/dss-emu-tilt" --noise-prefix 1 --duration-s 30 >"$tmp/noisy.out" 2>"$tmp/noisy.err" &
+for _ in $(seq 100); do [[ -s "$tmp/noisy.out" ]] && break; sleep 0.05; done
+read -r kind pty <"$tmp/noisy.out"
+"$bin/dss" probe --tilt "$pty" --count 50 --period-s 0.05 >"$tmp/noisy.jsonl" 2>"$tmp/noisy.counters"
+/usr/bin/python3 - "$tmp" <<'PY'
+import json, sys
+d = sys.argv[1]
+tilt = [json.loads(l) for l in open(d + "/noisy.jsonl")]
+assert len(tilt) == 50, len(tilt)
+c = json.loads(open(d + "/noisy.counters").read().strip().splitlines()[-1])["counters"]
+assert c["readings"] == 50 and c["lost"] == 0 and c["retries"] == 0 and c["unsolicited"] == 0, c
+assert c["rejected_replies"] + c["line"]["garbage_lines"] >= 50, c
+print("probe on a noisy line: 50 of 50 readings")
+PY
+
 # A port that does not exist is a clear error, not a hang.
 if "$bin/dss" probe --tilt /dev/dss-no-such-port 2>"$tmp/err"; then exit 1; fi
 grep -q "cannot open '/dev/dss-no-such-port'" "$tmp/err"

@@ -100,7 +100,7 @@ TEST(D801Driver, ErrReplyIsRejectedAndRetried) {
   EXPECT_EQ(drv.poll(2000), D801DriverEvent::kReading);
 }
 
-TEST(D801Driver, OutOfRangeAndBadChecksumRepliesAreNeverDelivered) {
+TEST(D801Driver, DamagedLinesAreCountedAndTheWaitGoesOnForTheIntactReply) {
   FakeSerialPort port;
   D801Config cfg;
   cfg.startup_gap_us = 0;
@@ -108,16 +108,85 @@ TEST(D801Driver, OutOfRangeAndBadChecksumRepliesAreNeverDelivered) {
   D801Driver<FakeSerialPort> drv(port, cfg);
   drv.poll(0);
   drv.poll(1);
-  port.push_rx("$YXXDR,A,-00.920,D,N,A,-00.210,D,E,C,030.045,C,T-N1212*56\r\n");
+  port.take_tx();
+  port.push_rx("$YXXDR,A,-00.920,D,N,A,-00.210,D,E,C,030.045,C,T-N1212*56\r\n");  // checksum
   EXPECT_EQ(drv.poll(1000), D801DriverEvent::kNone);
-  port.push_rx("$055.000,000.000,020.000,N1\r\n");
-  EXPECT_EQ(drv.poll(2000), D801DriverEvent::kLost);
+  port.push_rx("$055.000,000.000,020.000,N1\r\n");  // out of range
+  EXPECT_EQ(drv.poll(2000), D801DriverEvent::kNone);
+  port.push_rx("$YXXDR,A,-00.920,D,N,A,-0\r\n\xff\x80\x01\r\n*9900XY\r\n");  // truncated, garbage, echo
+  EXPECT_EQ(drv.poll(3000), D801DriverEvent::kNone);
+  EXPECT_TRUE(port.take_tx().empty()) << "no retry: the attempt is still waiting";
+  port.push_rx("$YXXDR,A,-00.920,D,N,A,-00.210,D,E,C,030.045,C,T-N1212*57\r\n");
+  EXPECT_EQ(drv.poll(4000), D801DriverEvent::kReading);
+  EXPECT_DOUBLE_EQ(drv.reading().x_deg, -0.210);
   const auto c = drv.counters();
   EXPECT_EQ(c.line.checksum_errors, 1u);
   EXPECT_EQ(c.line.out_of_range, 1u);
-  EXPECT_EQ(c.rejected_replies, 2u);
-  EXPECT_EQ(c.lost, 1u);
-  EXPECT_EQ(c.readings, 0u);
+  EXPECT_EQ(c.line.format_errors, 1u);
+  EXPECT_EQ(c.line.garbage_lines, 1u);
+  EXPECT_EQ(c.line.echoes, 1u);
+  EXPECT_EQ(c.rejected_replies, 3u);
+  EXPECT_EQ(c.retries, 0u);
+  EXPECT_EQ(c.unsolicited, 0u);
+  EXPECT_EQ(c.readings, 1u);
+  check_accounting(drv);
+}
+
+TEST(D801Driver, OnlyDamagedLinesUntilTheDeadlineLoseTheReadingNeverDeliverIt) {
+  FakeSerialPort port;
+  D801Config cfg;
+  cfg.startup_gap_us = 0;
+  cfg.max_retries = 1;
+  cfg.timeout_us = 10'000;
+  cfg.period_us = 1'000'000;
+  D801Driver<FakeSerialPort> drv(port, cfg);
+  int lost = 0, readings = 0;
+  for (std::uint64_t t = 0; t < 30'000; t += 1000) {
+    port.push_rx("$YXXDR,A,-00.920,D,N,A,-00.210,D,E,C,030.045,C,T-N1212*56\r\n");
+    const D801DriverEvent e = drv.poll(t);
+    lost += e == D801DriverEvent::kLost;
+    readings += e == D801DriverEvent::kReading;
+  }
+  EXPECT_EQ(lost, 1);
+  EXPECT_EQ(readings, 0);
+  EXPECT_EQ(drv.counters().timeouts, 2u);
+  EXPECT_EQ(drv.counters().retries, 1u);
+  check_accounting(drv);
+}
+
+// A noisy line and a unit reset mid-reply: before every reply a garbage line and a truncated
+// copy of the reading. Every reading still arrives, each equal to the one the unit sent.
+TEST(D801Driver, AGarbageLineAndATruncatedReadingBeforeEveryReplyLoseNothing) {
+  SceneModel scene(SceneConfig{});
+  TiltDevice dev(scene);
+  dev.latency_us = 3000;
+  emu::FaultConfig f;
+  f.noise_prefix = 1.0;
+  f.seed = 11;
+  test::FakeLink link(dev, f);
+  D801Config cfg;
+  cfg.period_us = 20'000;
+  cfg.startup_gap_us = 5000;
+  D801Driver<FakeSerialPort> drv(link.port, cfg);
+  std::size_t got = 0;
+  link.run(drv, 2'000'000, 1000, [&](D801DriverEvent e) {
+    ASSERT_NE(e, D801DriverEvent::kLost);
+    if (e != D801DriverEvent::kReading) return;
+    ASSERT_LT(got, dev.sent_log.size());
+    EXPECT_DOUBLE_EQ(drv.reading().x_deg, dev.sent_log[got].x_deg);
+    EXPECT_DOUBLE_EQ(drv.reading().y_deg, dev.sent_log[got].y_deg);
+    EXPECT_DOUBLE_EQ(drv.reading().temp_c, dev.sent_log[got].temp_c);
+    ++got;
+  });
+  const auto c = drv.counters();
+  EXPECT_GE(got, 90u);
+  EXPECT_EQ(got, c.readings);
+  EXPECT_GE(link.faults.counters().noise_prefixes, got);
+  EXPECT_EQ(c.lost, 0u);
+  EXPECT_EQ(c.retries, 0u);
+  EXPECT_EQ(c.unsolicited, 0u);
+  EXPECT_GT(c.rejected_replies + c.line.garbage_lines, got);
+  check_accounting(drv);
 }
 
 TEST(D801Driver, SilentUnitTimesOutAndUnsolicitedLinesAreStale) {

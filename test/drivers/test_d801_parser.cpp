@@ -52,7 +52,7 @@ TEST(D801Parser, PublishedSimExamplesParse) {
 }
 
 TEST(D801Parser, MicroradianUnitsAreConverted) {
-  std::string body = "YXXDR,A,1000.0,M,N,A,-2000.0,M,E,C,20.000,C,T-N1";
+  std::string body = "YXXDR,A,1000.0,M,N,A,-2000.0,M,E,C,020.000,C,T-N1";
   char hh[3];
   std::snprintf(hh, sizeof hh, "%02X", nmea_checksum(body.data(), body.size()));
   D801Parser p;
@@ -69,6 +69,8 @@ TEST(D801Parser, EveryFailureIsClassifiedAndCounted) {
       {"$-00.920,-00.210,030.045", D801Event::kFormatError},
       {"$-00.920,-00..210,030.045,N1", D801Event::kFormatError},
       {"$-00.920,,030.045,N1", D801Event::kFormatError},
+      {"$-0.920,-00.210,030.045,N1", D801Event::kFormatError},
+      {"$-00.920,-00.210,030.0450,N1", D801Event::kFormatError},
       {"$050.001,000.000,020.000,N1", D801Event::kOutOfRange},
       {"$000.000,-50.001,020.000,N1", D801Event::kOutOfRange},
       {"$000.000,000.000,130.000,N1", D801Event::kOutOfRange},
@@ -96,7 +98,10 @@ TEST(D801Parser, XdrWithAGoodChecksumButBadFieldsIsAFormatError) {
   for (std::string body : {"YXXDR,A,-00.9x0,D,N,A,-00.210,D,E,C,030.045,C,T-N1212",
                            "YXXDR,A,-00.920,X,N,A,-00.210,D,E,C,030.045,C,T-N1212",
                            "YXXDR,A,-00.920,D,N,A,-00.210,D,E,C,030.045,C,N1212",
-                           "YXXDR,A,-00.920,D,N,A,-00.210,D,E,C,030.045,C"}) {
+                           "YXXDR,A,-00.920,D,N,A,-00.210,D,E,C,030.045,C",
+                           // a digit dropped from each of two fields: the XOR checksum still holds
+                           "YXXDR,A,-00.920,D,N,A,-0.210,D,E,C,030.45,C,T-N1212",
+                           "YXXDR,A,-00.920,D,N,A,-00.210,D,E,C,30.045,C,T-N1212"}) {
     char hh[3];
     std::snprintf(hh, sizeof hh, "%02X", nmea_checksum(body.data(), body.size()));
     D801Parser p;

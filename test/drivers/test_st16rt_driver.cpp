@@ -87,6 +87,36 @@ TEST(St16Driver, DeliversMultiFrameResultsIntact) {
   check_accounting(drv);
 }
 
+// Before every reply a burst of wrong-baud garbage and a truncated copy of the reply (a partial
+// multi-frame result): the deframer resynchronises on the next delimiter, a fragment 0 restarts
+// the reassembly, and every result arrives intact, first time.
+TEST(St16Driver, AGarbageBurstAndATruncatedReplyBeforeEveryReplyLoseNothing) {
+  SceneModel scene(scene_cfg(40));  // 4 frames per reply
+  St16Device dev(scene);
+  dev.latency_us = 2000;
+  emu::FaultConfig f;
+  f.noise_prefix = 1.0;
+  f.seed = 5;
+  test::FakeLink link(dev, f);
+  St16Config cfg;
+  cfg.period_us = 50'000;
+  St16Driver<FakeSerialPort> drv(link.port, cfg);
+  std::size_t got = 0;
+  link.run(drv, 2'000'000, 1000, [&](St16Event e) {
+    EXPECT_NE(e, St16Event::kLost);
+    if (e != St16Event::kResult) return;
+    ASSERT_LT(got, dev.sent_log.size());
+    expect_same(drv.result(), dev.sent_log[got]);
+    ++got;
+  });
+  const auto c = drv.counters();
+  EXPECT_GE(got, 35u);
+  EXPECT_EQ(got, c.results);
+  EXPECT_EQ(c.lost + c.retries, 0u);
+  EXPECT_GT(c.link.failures(), got / 2);
+  check_accounting(drv);
+}
+
 TEST(St16Driver, SilentTrackerIsRetriedThenReportedLost) {
   SceneModel scene(scene_cfg(5));
   St16Device dev(scene);
