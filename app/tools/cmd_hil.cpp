@@ -267,9 +267,26 @@ int run_hil(int argc, char** argv) {
   // Settings read-backs wanted and seen: one after the configuration, one after the corrupted
   // command; asked again every second while the reply is lost on a faulty link.
   int settings_wanted = 0, settings_seen = 0;
+  // The firmware's UTC lags the sensors' by at most SET_TIME's round trip (from sending it to its
+  // ACK): a round trip longer than kTimeSyncMaxRoundTripUs (the command link's bytes waited
+  // somewhere, e.g. in QEMU's chardev before the firmware ran) sends SET_TIME again.
+  constexpr std::uint64_t kTimeSyncMaxRoundTripUs = 50'000;
+  constexpr int kTimeSyncMaxTries = 10;
+  const hal::posix::PosixClock clock;
+  bool firmware_heard = false, time_again = false;
+  int time_tries = 0;
+  std::uint64_t time_sent_us = 0;
   host::FrameStreamDecoder decoder(
       [&](const nlohmann::ordered_json& line) {
         nlohmann::ordered_json j = line;
+        firmware_heard = true;
+        if (j["type"] == "ack" && j["command"] == protocol::kCmdSetTime && time_sent_us != 0) {
+          const std::uint64_t rtt_us = clock.now_us() - time_sent_us;
+          time_again = rtt_us > kTimeSyncMaxRoundTripUs && time_tries < kTimeSyncMaxTries;
+          std::fprintf(stderr, "dss hil: SET_TIME acknowledged after %.1f ms%s\n", static_cast<double>(rtt_us) * 1e-3,
+                       time_again ? ": sent again" : "");
+          time_sent_us = 0;
+        }
         if (j["type"] == "fix") {
           ++fixes;
           if (j["valid"] == true) {
@@ -298,7 +315,6 @@ int run_hil(int argc, char** argv) {
       });
 
   CommandSender commands(link);
-  const hal::posix::PosixClock clock;
   const std::uint64_t t_start = clock.now_us();
   const double timeout_s = o.timeout_s > 0 ? o.timeout_s : 30.0 + 1.5 * o.frames;
   bool configured = false, corrupted = false;
@@ -344,12 +360,16 @@ int run_hil(int argc, char** argv) {
       }
       decoder.push(buf, r.count);
     }
-    if (!configured && link.has_client()) {
+    // Configured once the firmware has spoken (its first STATUS): bytes sent before it runs wait
+    // in QEMU's chardev, and a SET_TIME read late would set its clock late by that wait.
+    if (!configured && link.has_client() && firmware_heard) {
       configured = true;
       std::uint8_t p[protocol::kMaxPayload];
       // The tracker's UTC now (its clock starts at t0 with its first byte, or here).
       protocol::encode_set_time(tracker_dev.utc_us(now, sc.t0_utc_us), p, sizeof p);
       commands.send(protocol::kCmdSetTime, p, 8);
+      time_sent_us = now;
+      ++time_tries;
       protocol::NoiseSettings noise{std::max(o.sigma_star_arcsec, 0.01), std::max(o.sigma_incl_arcsec, 0.01)};
       commands.send(protocol::kCmdSetNoise, p, protocol::encode_group(noise, p, sizeof p));
       // The emulated unit has no calibration errors: upload that (exact) calibration.
@@ -358,6 +378,14 @@ int run_hil(int argc, char** argv) {
       batch.frames_per_fix = static_cast<std::uint8_t>(o.pool);
       commands.send(protocol::kCmdSetBatch, p, protocol::encode_group(batch, p, sizeof p));
       settings_wanted = 1;
+    }
+    if (time_again) {
+      time_again = false;
+      ++time_tries;
+      std::uint8_t p[8];
+      protocol::encode_set_time(tracker_dev.utc_us(now, sc.t0_utc_us), p, sizeof p);
+      commands.send(protocol::kCmdSetTime, p, 8);
+      time_sent_us = now;
     }
     if (configured && !corrupted && o.corrupt_command_at_s >= 0 && t_s >= o.corrupt_command_at_s) {
       corrupted = true;
