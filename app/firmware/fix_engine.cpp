@@ -280,7 +280,7 @@ bool FixEngine::add_frame(const st16rt::TrackerResult& tracker, const Inclinomet
   const bool done = solve_pool(out, flags);
   if (done && (out.flags & kFixValid)) {
     const double moved = great_circle_rad(out.lat_rad, out.lon_rad, approx_lat_rad_, approx_lon_rad_);
-    if (moved > 0.01) {  // ~60 km: re-centre the diurnal aberration
+    if (moved > kRecentreRad) {
       approx_lat_rad_ = out.lat_rad;
       approx_lon_rad_ = out.lon_rad;
       apparent_.set_observer(approx_lat_rad_, approx_lon_rad_, 0.0);

@@ -21,6 +21,12 @@
 
 namespace dss::firmware {
 
+// SET_BATCH accepts no pool the engine cannot hold, and every pooled frame keeps enough star rows
+// for a solve of its own (per_frame_ = kMaxStars / pool size).
+static_assert(protocol::kMaxFramesPerFix == kMaxFrames);
+static_assert(kMaxStars / kMaxFrames >= 3);
+
+
 struct InclinometerSample {
   std::uint64_t t_mono_us = 0;  // firmware clock at the time the reading refers to
   double x_rad = 0.0;           // theta~_x
@@ -49,6 +55,10 @@ struct FixEngineCounters {
 inline constexpr double kIllConditionedWarning = 1e5;
 // Epochs within this of the last full reduction use the fast path.
 inline constexpr double kFastPathMaxS = 60.0;
+// A fix this far (great circle, ~60 km) from the observer the diurnal aberration was computed for
+// moves the observer there: the diurnal aberration (at most 0.32") turns with the observer, by
+// about 3 mas over 60 km, far below the star noise, so a fix need not re-centre it every time.
+inline constexpr double kRecentreRad = 0.01;
 // At most this many stars are rejected per fix, and never below this many stars left.
 inline constexpr int kMaxRejections = 3;
 inline constexpr int kMinStarsAfterRejection = 5;

@@ -1,5 +1,8 @@
 #pragma once
 // Every driver counter into the STATUS message's sensor blocks, in the order of health_names.hpp.
+#include <array>
+#include <tuple>
+
 #include "firmware/health_names.hpp"
 #include "protocol/messages.hpp"
 #include "st16rt/st16rt_driver.hpp"
@@ -8,23 +11,25 @@
 namespace dss::firmware {
 
 inline void fill_tracker_counters(const st16rt::St16Counters& c, protocol::SensorHealth& h) {
-  const std::uint32_t v[kTrackerCounterNames.size()] = {
+  const std::array v{
       c.requests,     c.results,     c.lost,          c.retries,         c.timeouts,
       c.naks,         c.stale_replies, c.misaddressed, c.fragment_errors, c.bad_results,
       c.write_errors, c.read_errors, c.disconnects,   c.link.bytes,      c.link.frames,
       c.link.crc_errors, c.link.runts, c.link.overlong, c.link.framing_errors, c.link.garbage_bytes};
+  static_assert(std::tuple_size_v<decltype(v)> == kTrackerCounterNames.size(), "one value per counter name");
   h.n_counters = static_cast<std::uint8_t>(kTrackerCounterNames.size());
   for (std::size_t i = 0; i < kTrackerCounterNames.size(); ++i) h.counters[i] = v[i];
 }
 
 inline void fill_inclinometer_counters(const tufftilt::D801DriverCounters& c,
                                        protocol::SensorHealth& h) {
-  const std::uint32_t v[kInclinometerCounterNames.size()] = {
+  const std::array v{
       c.requests,      c.readings,        c.lost,           c.retries,          c.timeouts,
       c.rejected_replies, c.unsolicited,  c.startups,       c.write_errors,     c.read_errors,
       c.disconnects,   c.line.bytes,      c.line.lines,     c.line.error_replies, c.line.echoes,
       c.line.checksum_errors, c.line.format_errors, c.line.out_of_range, c.line.overlong,
       c.line.garbage_lines};
+  static_assert(std::tuple_size_v<decltype(v)> == kInclinometerCounterNames.size(), "one value per counter name");
   h.n_counters = static_cast<std::uint8_t>(kInclinometerCounterNames.size());
   for (std::size_t i = 0; i < kInclinometerCounterNames.size(); ++i) h.counters[i] = v[i];
 }

@@ -3,6 +3,8 @@
 // fills the arrays in this order (health.hpp), the host decoder names them with these.
 #include <array>
 
+#include "protocol/messages.hpp"
+
 namespace dss::firmware {
 
 inline constexpr std::array<const char*, 20> kTrackerCounterNames = {
@@ -17,5 +19,9 @@ inline constexpr std::array<const char*, 20> kInclinometerCounterNames = {
     "disconnects",    "line_bytes",      "line_lines",    "line_error_replies", "line_echoes",
     "line_checksum_errors", "line_format_errors", "line_out_of_range", "line_overlong",
     "line_garbage_lines"};
+
+// STATUS carries at most kMaxSensorCounters per sensor.
+static_assert(kTrackerCounterNames.size() <= protocol::kMaxSensorCounters);
+static_assert(kInclinometerCounterNames.size() <= protocol::kMaxSensorCounters);
 
 }  // namespace dss::firmware

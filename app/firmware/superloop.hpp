@@ -101,6 +101,12 @@ class Superloop {
 
  private:
   static constexpr std::uint64_t kInclLatencyUs = 50'000;  // a reply line at 9600 baud
+  // A tracker stamp is taken (mapped through SET_TIME) when it lies within this window of the
+  // arrival on our clock: up to 2 s old (a slow multi-frame reply, a retry) and at most 0.2 s in
+  // the future (the SET_TIME round trip and clock rate error); outside it our UTC is wrong or the
+  // stamp is, and the arrival time is the better tag.
+  static constexpr std::int64_t kStampMaxAgeUs = 2'000'000;
+  static constexpr std::int64_t kStampMaxLeadUs = 200'000;
 
   void apply_settings() {
     engine_.configure(settings_);
@@ -159,7 +165,8 @@ class Superloop {
     std::uint64_t t_mono = now;
     if (time_set_) {
       const std::int64_t cand = r.t_exposure_us - utc_offset_us_;
-      if (cand >= static_cast<std::int64_t>(now) - 2'000'000 && cand <= static_cast<std::int64_t>(now) + 200'000)
+      if (cand >= static_cast<std::int64_t>(now) - kStampMaxAgeUs &&
+          cand <= static_cast<std::int64_t>(now) + kStampMaxLeadUs)
         t_mono = cand < 0 ? 0 : static_cast<std::uint64_t>(cand);
     }
     if (r.attitude_valid) {

@@ -58,6 +58,10 @@ enum class Pooling : std::uint8_t { kBlock = 0, kSliding = 1 };
 enum class SolverKind : std::uint8_t { kLinear = 0, kUnitNorm = 1 };
 enum class MotionPolicy : std::uint8_t { kFlag = 0, kHold = 1 };
 
+// The most frames one fix may pool: the fix engine's pool (kMaxFrames, lib/core/types.hpp, checked
+// against this in fix_engine.hpp).
+inline constexpr std::uint8_t kMaxFramesPerFix = 16;
+
 struct BatchSettings {
   std::uint8_t frames_per_fix = 1;  // N frames pooled into one fix (1: every frame its own fix)
   std::uint8_t pooling = 0;         // Pooling: disjoint blocks of N, or a sliding window of N
@@ -130,7 +134,7 @@ constexpr void visit_fields(DeflectionSettings& d, V& v) {
 }
 template <class V>
 constexpr void visit_fields(BatchSettings& b, V& v) {
-  v.u8(b.frames_per_fix, 1, 16);
+  v.u8(b.frames_per_fix, 1, kMaxFramesPerFix);
   v.u8(b.pooling, 0, 1);
   v.u8(b.solver, 0, 1);
   v.u8(b.motion_policy, 0, 1);
