@@ -25,6 +25,10 @@ if(DSS_TARGET_MCU)
   # The superloop firmware.
   dss_add_mcu_image(dss-firmware firmware/main_mcu.cpp)
   target_link_libraries(dss-firmware.elf PRIVATE dss_firmware_app)
+  # The same firmware with its test-only fault hooks (board option hang_at_s): never flown.
+  dss_add_mcu_image(dss-firmware-faults firmware/main_mcu.cpp)
+  target_link_libraries(dss-firmware-faults.elf PRIVATE dss_firmware_app)
+  target_compile_definitions(dss-firmware-faults.elf PRIVATE DSS_FAULT_HOOKS=1)
   # Replay build: solves a recorded frame (read through semihosting) for the instruction count.
   dss_add_mcu_image(dss-replay firmware/replay_main.cpp)
   target_link_libraries(dss-replay.elf PRIVATE dss_firmware_app)

@@ -5,7 +5,7 @@ target_include_directories(dss_hal INTERFACE ${PROJECT_SOURCE_DIR})
 
 if(DSS_TARGET_MCU)
   add_library(dss_hal_mcu STATIC mcu/cmsdk_uart.cpp mcu/semihosting.cpp mcu/semihosting_block_storage.cpp
-    mcu/cmsdk_timer_clock.cpp)
+    mcu/cmsdk_timer_clock.cpp mcu/cmsdk_watchdog.cpp)
   target_include_directories(dss_hal_mcu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(dss_hal_mcu PUBLIC dss_hal PRIVATE dss_warnings dss_firmware_codegen)
 else()

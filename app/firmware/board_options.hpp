@@ -4,6 +4,8 @@
 //   storage=PATH        host file backing the settings store (default dss-settings.bin)
 //   chunk_delay_us=N    flash programming time per 32-byte chunk (default 0)
 //   frame=PATH          replay build: the recorded frame to solve
+//   hang_at_s=N         fault-hook test image only (dss-firmware-faults.elf): the superloop stops
+//                       N s after boot, for the watchdog to reset the board
 // Unknown words are ignored. Parsing is allocation-free into fixed buffers.
 #include <cstddef>
 #include <cstdint>
@@ -14,7 +16,19 @@ struct BoardOptions {
   char storage[96] = "dss-settings.bin";
   char frame[96] = "";
   std::uint32_t chunk_delay_us = 0;
+  std::uint32_t hang_at_s = 0;
 };
+
+// A decimal of 1 to 7 digits into `out`; anything else leaves it unchanged.
+inline void parse_u32(const char* d, std::size_t vlen, std::uint32_t& out) {
+  std::uint32_t n = 0;
+  bool ok = vlen > 0 && vlen <= 7;
+  for (std::size_t i = 0; ok && i < vlen; ++i) {
+    if (d[i] < '0' || d[i] > '9') ok = false;
+    else n = n * 10u + static_cast<std::uint32_t>(d[i] - '0');
+  }
+  if (ok) out = n;
+}
 
 // Parses `cmdline` (NUL-terminated). Values too long for their buffer are ignored.
 inline void parse_board_options(const char* cmdline, BoardOptions& o) {
@@ -42,13 +56,9 @@ inline void parse_board_options(const char* cmdline, BoardOptions& o) {
     } else if (const char* f = key_is("frame=", vlen)) {
       copy_value(f, vlen, o.frame, sizeof o.frame);
     } else if (const char* d = key_is("chunk_delay_us=", vlen)) {
-      std::uint32_t n = 0;
-      bool ok = vlen > 0 && vlen <= 7;
-      for (std::size_t i = 0; ok && i < vlen; ++i) {
-        if (d[i] < '0' || d[i] > '9') ok = false;
-        else n = n * 10u + static_cast<std::uint32_t>(d[i] - '0');
-      }
-      if (ok) o.chunk_delay_us = n;
+      parse_u32(d, vlen, o.chunk_delay_us);
+    } else if (const char* h = key_is("hang_at_s=", vlen)) {
+      parse_u32(h, vlen, o.hang_at_s);
     }
   }
 }

@@ -7,6 +7,7 @@
 #include "firmware/superloop.hpp"
 #include "mcu/cmsdk_timer_clock.hpp"
 #include "mcu/cmsdk_uart.hpp"
+#include "mcu/cmsdk_watchdog.hpp"
 #include "mcu/semihosting.hpp"
 #include "mcu/semihosting_block_storage.hpp"
 
@@ -26,10 +27,12 @@ char g_cmdline[256];
 
 std::uint64_t clock_us() { return g_clock.now_us(); }
 std::uint32_t stack_free() { return dss_stack_unused_bytes(); }
-std::uint32_t g_watchdog_kicks = 0;
-// The board's watchdog hook: mps2-an500 as QEMU models it has no watchdog the firmware must
-// feed; a real board maps this to its watchdog's reload register.
-void watchdog_kick() { ++g_watchdog_kicks; }
+// The CMSDK watchdog, fed once per superloop iteration. The longest iteration is one fix or one
+// settings write (tens of ms, ~120 ms with the power-cut test's slowed flash); 4 s leaves room for
+// a host that deschedules QEMU, and a hung loop is reset 4 to 8 s after it stopped.
+constexpr std::uint32_t kWatchdogTimeoutMs = 4000;
+mcu::CmsdkWatchdog g_watchdog;
+void watchdog_kick() { g_watchdog.kick(); }
 
 firmware::SuperloopConfig loop_config() {
   firmware::SuperloopConfig c;
@@ -54,6 +57,14 @@ void read_cmdline() {
 
 }  // namespace
 
+// The watchdog's first expiry (the board wires its interrupt to the NMI): the superloop has not run
+// for a whole timeout. Say so and wait for the second expiry, which resets the board.
+extern "C" void NMI_Handler(void) {
+  mcu::semihosting_write0("dss-firmware: watchdog expired, resetting\n");
+  for (;;) {
+  }
+}
+
 int main() {
   g_clock.start();
   g_link.enable();
@@ -66,8 +77,16 @@ int main() {
   if (g_storage.open(g_options.storage, so) != hal::StorageStatus::kOk)
     mcu::semihosting_write0("dss-firmware: settings storage unavailable; defaults in use\n");
   g_loop.start();
+  g_watchdog.start(kWatchdogTimeoutMs);
   for (;;) {
     g_loop.step();
+#if defined(DSS_FAULT_HOOKS)
+    // Test image only: a hung superloop, for the watchdog HIL test.
+    if (g_options.hang_at_s != 0 && clock_us() >= 1'000'000ull * g_options.hang_at_s) {
+      for (;;) {
+      }
+    }
+#endif
     // A breath between iterations: every iteration polls four peripherals, and under QEMU each
     // access takes the emulator's global lock; a few hundred cycles idle let its I/O thread
     // deliver UART bytes sooner (round trip of a command 13 -> 4 ms). Costs ~1 us per iteration.

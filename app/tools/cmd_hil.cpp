@@ -42,7 +42,7 @@ namespace {
 
 struct HilOptions {
   bool host = false;
-  std::string elf, firmware_host, raw_path, truth_path, storage;
+  std::string elf, firmware_host, raw_path, truth_path, storage, board;
   int frames = 60;
   double timeout_s = 0.0;
   std::uint32_t chunk_delay_us = 0;
@@ -134,6 +134,7 @@ int run_hil(int argc, char** argv) {
   app.add_option("--raw", o.raw_path, "save the exact bytes the firmware sent on its fix link");
   app.add_option("--truth", o.truth_path, "write the simulated site as JSON");
   app.add_option("--storage", o.storage, "settings file of the firmware (default: a fresh temporary file)");
+  app.add_option("--board", o.board, "more board options for QEMU's -append (e.g. hang_at_s=8 for dss-firmware-faults.elf)");
   app.add_option("--chunk-delay-us", o.chunk_delay_us, "emulated flash programming time per 32 bytes");
   app.add_option("--pool", o.pool, "frames pooled per fix (SET_BATCH)")->check(CLI::Range(1, 16));
   app.add_flag("--quiet-status", o.quiet_status, "do not print status lines");
@@ -244,7 +245,8 @@ int run_hil(int argc, char** argv) {
            "-serial", tcp(link.port()) + ",nodelay=on",
            "-serial", tcp(tracker_port.port()) + ",nodelay=on,reconnect=1",
            "-serial", tcp(incl_port.port()) + ",nodelay=on,reconnect=1",
-           "-append", "storage=" + o.storage + " chunk_delay_us=" + std::to_string(o.chunk_delay_us)};
+           "-append", "storage=" + o.storage + " chunk_delay_us=" + std::to_string(o.chunk_delay_us) +
+                     (o.board.empty() ? "" : " " + o.board)};
   }
   std::signal(SIGPIPE, SIG_IGN);
   const pid_t child = spawn(cmd);

@@ -24,7 +24,8 @@ target_link_libraries(dss_driver_pty_tests PRIVATE dss_drivers dss_emulators dss
 gtest_discover_tests(dss_driver_pty_tests DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS slow TIMEOUT 120 RUN_SERIAL TRUE)
 # The MCU UART backend's logic, compiled for the host against a register block in RAM.
-target_sources(dss_driver_tests PRIVATE ${PROJECT_SOURCE_DIR}/hal/mcu/cmsdk_uart.cpp)
+target_sources(dss_driver_tests PRIVATE ${PROJECT_SOURCE_DIR}/hal/mcu/cmsdk_uart.cpp
+  ${PROJECT_SOURCE_DIR}/hal/mcu/cmsdk_watchdog.cpp)
 target_include_directories(dss_driver_tests PRIVATE ${PROJECT_SOURCE_DIR}/hal)
 
 # `dss probe` against the emulators started from the command line, as the README shows.

@@ -16,6 +16,7 @@
 #include "hal/posix/tcp_port.hpp"
 #include "hal/posix/tty_port.hpp"
 #include "mcu/cmsdk_uart.hpp"
+#include "mcu/cmsdk_watchdog.hpp"
 
 namespace dss::hal {
 namespace {
@@ -207,6 +208,27 @@ TEST(CmsdkUart, SerialPortContractOnARegisterBlock) {
   regs[1] = 0;
   EXPECT_EQ(u.write(out).count, 1u);
   EXPECT_EQ(regs[0], 0x41u);
+}
+
+// The watchdog's register writes on a register block in RAM (LOCK at 0xC00).
+TEST(CmsdkWatchdog, StartLoadsTheTimeoutEnablesResetAndLocks) {
+  alignas(4) static std::uint32_t regs[0xC04 / 4] = {};
+  mcu::CmsdkWatchdog w(reinterpret_cast<std::uintptr_t>(regs), 25'000'000);
+  w.start(4000);
+  EXPECT_EQ(regs[0], 4000u * 25'000u);  // LOAD: 4 s of WDOGCLK
+  EXPECT_EQ(regs[2], 3u);               // CONTROL: INTEN | RESEN
+  EXPECT_EQ(regs[3], 1u);               // INTCLR written: the counter starts from LOAD
+  EXPECT_EQ(regs[0xC00 / 4], 0u);       // locked again
+  regs[3] = 0;
+  regs[0xC00 / 4] = 0xDEADu;
+  w.kick();
+  EXPECT_EQ(regs[3], 1u);
+  EXPECT_EQ(regs[0xC00 / 4], 0u);
+  w.start(1'000'000);  // beyond the 32-bit counter: clamped to its longest timeout
+  EXPECT_EQ(regs[0], (0xFFFFFFFFu / 25'000u) * 25'000u);
+  EXPECT_FALSE(w.interrupt_pending());
+  regs[4] = 1;  // RIS
+  EXPECT_TRUE(w.interrupt_pending());
 }
 
 }  // namespace

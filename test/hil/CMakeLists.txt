@@ -21,3 +21,14 @@ if(DSS_QEMU_SYSTEM_ARM AND EXISTS ${DSS_TEST_PYTHON} AND TARGET dss)
     TIMEOUT 300 LABELS "firmware;hil" PASS_REGULAR_EXPRESSION "hil [a-z]+: passed"
     RUN_SERIAL TRUE)  # real-time links: a parallel test would starve QEMU
 endif()
+
+# The watchdog resets a hung firmware (the fault-hook test image, board option hang_at_s), which
+# resumes fixes with its stored settings.
+set(DSS_FIRMWARE_FAULTS_ELF "${PROJECT_SOURCE_DIR}/build/cortex-m7/bin/dss-firmware-faults.elf")
+if(DSS_QEMU_SYSTEM_ARM AND EXISTS ${DSS_TEST_PYTHON} AND TARGET dss)
+  add_test(NAME hil.watchdog_resets_a_hung_firmware
+    COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/watchdog_test.py $<TARGET_FILE:dss>
+            ${DSS_FIRMWARE_FAULTS_ELF})
+  set_tests_properties(hil.watchdog_resets_a_hung_firmware PROPERTIES TIMEOUT 180
+    LABELS "firmware;hil" PASS_REGULAR_EXPRESSION "watchdog test: passed" RUN_SERIAL TRUE)
+endif()

@@ -1,0 +1,43 @@
+#!/usr/bin/python3
+"""The watchdog resets a hung firmware, which comes back with its settings and resumes fixes.
+
+  watchdog_test.py DSS FAULTS_ELF
+
+Boots the fault-hook test image (dss-firmware-faults.elf) under `dss hil` with hang_at_s=8: its
+superloop stops 8 s after boot. The CMSDK watchdog (4 s, reset on the second expiry) must reset
+the board within 4-8 s, and after the reset the firmware must load the calibration `dss hil`
+uploaded before the hang from its storage (no command is sent again) and deliver valid fixes.
+"""
+import json
+import subprocess
+import sys
+
+
+def check(cond, what):
+    print(("ok: " if cond else "FAIL: ") + what)
+    if not cond:
+        sys.exit(1)
+
+
+dss, elf = sys.argv[1], sys.argv[2]
+p = subprocess.run([dss, "hil", "--elf", elf, "--board", "hang_at_s=8", "--seed", "2", "--frames", "36",
+                    "--timeout-s", "60"], capture_output=True, text=True, timeout=120)
+sys.stderr.write(p.stderr)
+lines = [json.loads(l) for l in p.stdout.splitlines() if l.startswith("{")]
+check(p.returncode == 0, "dss hil ran to the end (36 fixes) across the hang")
+status = [(i, l) for i, l in enumerate(lines) if l["type"] == "status"]
+resets = [k for k in range(1, len(status)) if status[k][1]["uptime_s"] < status[k - 1][1]["uptime_s"]]
+check(len(resets) >= 1, f"the board was reset ({len(resets)} reset(s) seen in STATUS uptime)")
+before, after = status[resets[0] - 1], status[resets[0]]
+last_up = before[1]["uptime_s"]
+check(7.0 <= last_up <= 8.5, f"the last STATUS before the reset at uptime {last_up:.1f} s (hang at 8 s)")
+check(not before[1]["default_calibration"], "the calibration was uploaded before the hang")
+check(after[1]["settings_from_storage"] and not after[1]["default_calibration"],
+      "after the reset the firmware loaded the uploaded calibration from its storage")
+check(after[1]["settings_crc"] == before[1]["settings_crc"], "the same settings (CRC) as before the hang")
+check(after[1]["commands_ok"] == 0, "no command was needed after the reset")
+fixes_after = [l for l in lines[after[0]:] if l["type"] == "fix"]
+valid_after = [f for f in fixes_after if f["valid"] and not f["default_calibration"]]
+check(len(valid_after) >= 5 and all(f["within_3_sigma"] for f in valid_after),
+      f"{len(valid_after)} valid fixes after the reset, each within 3 sigma_geo")
+print("watchdog test: passed")
