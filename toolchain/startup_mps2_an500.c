@@ -85,3 +85,20 @@ uint32_t dss_stack_unused_bytes(void) {
 uint32_t dss_stack_size_bytes(void) {
   return (uint32_t)((const char*)&__stack_top - (const char*)&__stack_limit);
 }
+
+/* The stack guard: the lowest DSS_STACK_GUARD_WORDS words of the stack keep their paint. A stack
+   that has reached them is about to overwrite .bss; the superloop checks this every iteration.
+   256 bytes: larger than any single frame of the firmware path (the deepest is the solver's). */
+#define DSS_STACK_GUARD_WORDS 64u
+int dss_stack_guard_intact(void) {
+  const uintptr_t base = (uintptr_t)&__stack_limit;
+  for (uint32_t i = 0; i < DSS_STACK_GUARD_WORDS; ++i)
+    if (*(const volatile uint32_t*)(base + 4u * i) != DSS_STACK_PAINT) return 0;
+  return 1;
+}
+
+/* Test image only: what an overflowing stack does to the guard band. */
+void dss_stack_guard_smash(void) {
+  volatile uint32_t* guard = (volatile uint32_t*)((uintptr_t)&__stack_limit + 4u * (DSS_STACK_GUARD_WORDS / 2u));
+  *guard = 0u;
+}

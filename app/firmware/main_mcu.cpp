@@ -12,6 +12,8 @@
 #include "mcu/semihosting_block_storage.hpp"
 
 extern "C" std::uint32_t dss_stack_unused_bytes(void);
+extern "C" int dss_stack_guard_intact(void);
+extern "C" void dss_stack_guard_smash(void);
 
 namespace {
 
@@ -81,12 +83,21 @@ int main() {
   for (;;) {
     g_loop.step();
 #if defined(DSS_FAULT_HOOKS)
-    // Test image only: a hung superloop, for the watchdog HIL test.
+    // Test image only: a hung superloop and an overflowing stack, for the watchdog HIL test.
     if (g_options.hang_at_s != 0 && clock_us() >= 1'000'000ull * g_options.hang_at_s) {
       for (;;) {
       }
     }
+    if (g_options.smash_stack_at_s != 0 && clock_us() >= 1'000'000ull * g_options.smash_stack_at_s)
+      dss_stack_guard_smash();
 #endif
+    // The stack reached its guard band: memory below it may already be overwritten. Stop (no
+    // more fixes from a corrupted state) and let the watchdog reset the board.
+    if (!dss_stack_guard_intact()) {
+      mcu::semihosting_write0("dss-firmware: stack guard overwritten, waiting for the watchdog\n");
+      for (;;) {
+      }
+    }
     // A breath between iterations: every iteration polls four peripherals, and under QEMU each
     // access takes the emulator's global lock; a few hundred cycles idle let its I/O thread
     // deliver UART bytes sooner (round trip of a command 13 -> 4 ms). Costs ~1 us per iteration.

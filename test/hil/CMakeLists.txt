@@ -28,7 +28,11 @@ set(DSS_FIRMWARE_FAULTS_ELF "${PROJECT_SOURCE_DIR}/build/cortex-m7/bin/dss-firmw
 if(DSS_QEMU_SYSTEM_ARM AND EXISTS ${DSS_TEST_PYTHON} AND TARGET dss)
   add_test(NAME hil.watchdog_resets_a_hung_firmware
     COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/watchdog_test.py $<TARGET_FILE:dss>
-            ${DSS_FIRMWARE_FAULTS_ELF})
-  set_tests_properties(hil.watchdog_resets_a_hung_firmware PROPERTIES TIMEOUT 180
-    LABELS "firmware;hil" PASS_REGULAR_EXPRESSION "watchdog test: passed" RUN_SERIAL TRUE)
+            ${DSS_FIRMWARE_FAULTS_ELF} hang)
+  add_test(NAME hil.stack_guard_stops_and_the_watchdog_resets
+    COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/watchdog_test.py $<TARGET_FILE:dss>
+            ${DSS_FIRMWARE_FAULTS_ELF} stack)
+  set_tests_properties(hil.watchdog_resets_a_hung_firmware hil.stack_guard_stops_and_the_watchdog_resets
+    PROPERTIES TIMEOUT 180 LABELS "firmware;hil" PASS_REGULAR_EXPRESSION "watchdog test \\([a-z]+\\): passed"
+    RUN_SERIAL TRUE)
 endif()

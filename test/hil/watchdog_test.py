@@ -1,10 +1,11 @@
 #!/usr/bin/python3
 """The watchdog resets a hung firmware, which comes back with its settings and resumes fixes.
 
-  watchdog_test.py DSS FAULTS_ELF
+  watchdog_test.py DSS FAULTS_ELF hang|stack
 
-Boots the fault-hook test image (dss-firmware-faults.elf) under `dss hil` with hang_at_s=8: its
-superloop stops 8 s after boot. The CMSDK watchdog (4 s, reset on the second expiry) must reset
+Boots the fault-hook test image (dss-firmware-faults.elf) under `dss hil` with hang_at_s=8 (its
+superloop stops 8 s after boot) or smash_stack_at_s=8 (the stack guard band is overwritten 8 s
+after boot, as an overflowing stack would: the loop must notice, stop and wait). The CMSDK watchdog (4 s, reset on the second expiry) must reset
 the board within 4-8 s, and after the reset the firmware must load the calibration `dss hil`
 uploaded before the hang from its storage (no command is sent again) and deliver valid fixes.
 """
@@ -19,8 +20,9 @@ def check(cond, what):
         sys.exit(1)
 
 
-dss, elf = sys.argv[1], sys.argv[2]
-p = subprocess.run([dss, "hil", "--elf", elf, "--board", "hang_at_s=8", "--seed", "2", "--frames", "36",
+dss, elf, fault = sys.argv[1], sys.argv[2], sys.argv[3]
+board = {"hang": "hang_at_s=8", "stack": "smash_stack_at_s=8"}[fault]
+p = subprocess.run([dss, "hil", "--elf", elf, "--board", board, "--seed", "2", "--frames", "36",
                     "--timeout-s", "60"], capture_output=True, text=True, timeout=120)
 sys.stderr.write(p.stderr)
 lines = [json.loads(l) for l in p.stdout.splitlines() if l.startswith("{")]
@@ -30,7 +32,7 @@ resets = [k for k in range(1, len(status)) if status[k][1]["uptime_s"] < status[
 check(len(resets) >= 1, f"the board was reset ({len(resets)} reset(s) seen in STATUS uptime)")
 before, after = status[resets[0] - 1], status[resets[0]]
 last_up = before[1]["uptime_s"]
-check(7.0 <= last_up <= 8.5, f"the last STATUS before the reset at uptime {last_up:.1f} s (hang at 8 s)")
+check(7.0 <= last_up <= 8.5, f"the last STATUS before the reset at uptime {last_up:.1f} s (fault at 8 s)")
 check(not before[1]["default_calibration"], "the calibration was uploaded before the hang")
 check(after[1]["settings_from_storage"] and not after[1]["default_calibration"],
       "after the reset the firmware loaded the uploaded calibration from its storage")
@@ -40,4 +42,6 @@ fixes_after = [l for l in lines[after[0]:] if l["type"] == "fix"]
 valid_after = [f for f in fixes_after if f["valid"] and not f["default_calibration"]]
 check(len(valid_after) >= 5 and all(f["within_3_sigma"] for f in valid_after),
       f"{len(valid_after)} valid fixes after the reset, each within 3 sigma_geo")
-print("watchdog test: passed")
+if fault == "stack":
+    check("stack guard overwritten" in p.stdout + p.stderr, "the firmware reported the overwritten stack guard")
+print(f"watchdog test ({fault}): passed")
