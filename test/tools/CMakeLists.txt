@@ -1,7 +1,7 @@
 # What dss hil and dss decode show: the table renderer (unit tests), the terminal and pipe
 # behaviour of the tools, and the plot script.
-add_executable(dss_tools_tests test_fix_table.cpp)
-target_link_libraries(dss_tools_tests PRIVATE dss_tools_live GTest::gtest_main dss_warnings)
+add_executable(dss_tools_tests test_fix_table.cpp test_shared_options.cpp)
+target_link_libraries(dss_tools_tests PRIVATE dss_tools_live dss_tools_options GTest::gtest_main dss_warnings)
 gtest_discover_tests(dss_tools_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 set(DSS_TEST_PYTHON /usr/bin/python3)
@@ -22,3 +22,8 @@ if(EXISTS ${DSS_TEST_PYTHON})
   set_tests_properties(tools.plot_fixes PROPERTIES TIMEOUT 120 LABELS "tools"
     PASS_REGULAR_EXPRESSION "plot-fixes: passed")
 endif()
+# The dss tool's shared options (app/tools/shared_options.hpp): every subcommand's --help
+# compared option by option (the parsers' unit tests, SharedOptions.*, are in dss_tools_tests).
+add_test(NAME cli.shared_options_agree
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_shared_options.py $<TARGET_FILE:dss>)
+set_tests_properties(cli.shared_options_agree PROPERTIES LABELS unit TIMEOUT 60)
