@@ -14,6 +14,9 @@
 
 namespace dss::firmware {
 
+// SET_BATCH accepts no pool the pipeline cannot hold.
+static_assert(protocol::kMaxFramesPerFix == kMaxFrames);
+
 struct InclinometerSample {
   std::uint64_t t_mono_us = 0;  // firmware clock at the time the reading refers to
   double x_rad = 0.0;           // theta~_x

@@ -51,7 +51,7 @@ namespace {
 
 struct HilOptions {
   bool host = false;
-  std::string elf, firmware_host, raw_path, truth_path, storage, nmea_path;
+  std::string elf, firmware_host, raw_path, truth_path, storage, nmea_path, board;
   int frames = 60;
   double timeout_s = 0.0;
   std::uint32_t chunk_delay_us = 0;
@@ -148,6 +148,7 @@ int run_hil(int argc, char** argv) {
   app.add_option("--nmea", o.nmea_path, "enable the firmware's NMEA output (SET_NMEA) and save its bytes");
   app.add_option("--truth", o.truth_path, "write the simulated site as JSON");
   app.add_option("--storage", o.storage, "settings file of the firmware (default: a fresh temporary file)");
+  app.add_option("--board", o.board, "more board options for QEMU's -append (e.g. hang_at_s=8 for dss-firmware-faults.elf)");
   app.add_option("--chunk-delay-us", o.chunk_delay_us, "emulated flash programming time per 32 bytes");
   app.add_option("--pool", o.pool, "frames pooled per fix (SET_BATCH)")->check(CLI::Range(1, 16));
   app.add_flag("--quiet-status", o.quiet_status, "do not print status lines (the table: no status line)");
@@ -289,7 +290,8 @@ int run_hil(int argc, char** argv) {
            "-serial", tcp(link.port()) + ",nodelay=on",
            "-serial", tcp(tracker_port.port()) + ",nodelay=on,reconnect=1",
            "-serial", tcp(incl_port.port()) + ",nodelay=on,reconnect=1",
-           "-append", "storage=" + o.storage + " chunk_delay_us=" + std::to_string(o.chunk_delay_us)};
+           "-append", "storage=" + o.storage + " chunk_delay_us=" + std::to_string(o.chunk_delay_us) +
+                     (o.board.empty() ? "" : " " + o.board)};
     if (want_nmea) cmd.insert(cmd.end(), {"-serial", tcp(nmea_port.port()) + ",nodelay=on,reconnect=1"});
   }
   std::signal(SIGPIPE, SIG_IGN);
@@ -323,9 +325,28 @@ int run_hil(int argc, char** argv) {
   // Settings read-backs wanted and seen: one after the configuration, one after the corrupted
   // command; asked again every second while the reply is lost on a faulty link.
   int settings_wanted = 0, settings_seen = 0;
+  // The firmware's UTC lags the sensors' by at most SET_TIME's round trip (from sending it to its
+  // ACK): a round trip longer than kTimeSyncMaxRoundTripUs (the command link's bytes waited
+  // somewhere, e.g. in QEMU's chardev before the firmware ran) sends SET_TIME again.
+  constexpr std::uint64_t kTimeSyncMaxRoundTripUs = 50'000;
+  constexpr int kTimeSyncMaxTries = 10;
+  const hal::posix::PosixClock clock;
+  bool firmware_heard = false, time_again = false;
+  int time_tries = 0;
+  std::uint64_t time_sent_us = 0;
   host::FrameStreamDecoder decoder(
       [&](const nlohmann::ordered_json& line) {
         nlohmann::ordered_json j = line;
+        firmware_heard = true;
+        if (j["type"] == "ack" && j["command"] == protocol::kCmdSetTime && time_sent_us != 0) {
+          const std::uint64_t rtt_us = clock.now_us() - time_sent_us;
+          time_again = rtt_us > kTimeSyncMaxRoundTripUs && time_tries < kTimeSyncMaxTries;
+          char msg[80];
+          std::snprintf(msg, sizeof msg, "SET_TIME acknowledged after %.1f ms%s",
+                        static_cast<double>(rtt_us) * 1e-3, time_again ? ": sent again" : "");
+          out.error(msg);
+          time_sent_us = 0;
+        }
         if (j["type"] == "fix") {
           add_error_against_truth(j, truth);
           summary.add(j);
@@ -340,7 +361,6 @@ int run_hil(int argc, char** argv) {
       });
 
   CommandSender commands(link);
-  const hal::posix::PosixClock clock;
   const std::uint64_t t_start = clock.now_us();
   const double timeout_s = o.timeout_s > 0 ? o.timeout_s : 30.0 + 1.5 * o.frames;
   bool configured = false, corrupted = false;
@@ -398,12 +418,16 @@ int run_hil(int argc, char** argv) {
       if (!r.ok() || r.count == 0) break;
       std::fwrite(buf, 1, r.count, nmea);
     }
-    if (!configured && link.has_client()) {
+    // Configured once the firmware has spoken (its first STATUS): bytes sent before it runs wait
+    // in QEMU's chardev, and a SET_TIME read late would set its clock late by that wait.
+    if (!configured && link.has_client() && firmware_heard) {
       configured = true;
       std::uint8_t p[protocol::kMaxPayload];
       // The tracker's UTC now (its clock starts at t0 with its first byte, or here).
       protocol::encode_set_time(tracker_dev.utc_us(now, sc.t0_utc_us), p, sizeof p);
       commands.send(protocol::kCmdSetTime, p, 8);
+      time_sent_us = now;
+      ++time_tries;
       // The firmware's noise model needs sigma > 0: a noise-free scene is modelled at its minimum.
       const double sigma_min = noise_range_arcsec().firmware_min;
       protocol::NoiseSettings model{std::max(o.sigma_star_arcsec, sigma_min),
@@ -420,6 +444,14 @@ int run_hil(int argc, char** argv) {
         commands.send(protocol::kCmdSetNmea, p, protocol::encode_group(nm, p, sizeof p));
       }
       settings_wanted = 1;
+    }
+    if (time_again) {
+      time_again = false;
+      ++time_tries;
+      std::uint8_t p[8];
+      protocol::encode_set_time(tracker_dev.utc_us(now, sc.t0_utc_us), p, sizeof p);
+      commands.send(protocol::kCmdSetTime, p, 8);
+      time_sent_us = now;
     }
     if (configured && !corrupted && o.corrupt_command_at_s >= 0 && t_s >= o.corrupt_command_at_s) {
       corrupted = true;

@@ -24,10 +24,20 @@ target_link_libraries(dss_driver_pty_tests PRIVATE dss_drivers dss_emulators dss
 gtest_discover_tests(dss_driver_pty_tests DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS slow TIMEOUT 120 RUN_SERIAL TRUE)
 # The MCU UART backend's logic, compiled for the host against a register block in RAM.
-target_sources(dss_driver_tests PRIVATE ${PROJECT_SOURCE_DIR}/hal/mcu/cmsdk_uart.cpp)
+target_sources(dss_driver_tests PRIVATE ${PROJECT_SOURCE_DIR}/hal/mcu/cmsdk_uart.cpp
+  ${PROJECT_SOURCE_DIR}/hal/mcu/cmsdk_watchdog.cpp)
 target_include_directories(dss_driver_tests PRIVATE ${PROJECT_SOURCE_DIR}/hal)
 
 # `dss probe` against the emulators started from the command line, as the README shows.
 add_test(NAME drivers.probe_against_emulators
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/probe_cli_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(drivers.probe_against_emulators PROPERTIES LABELS unit TIMEOUT 60)
+
+# Readings delivered against byte-error rate (scripts/noise-sweep plots it): nothing wrong is ever
+# delivered, and a clean link delivers every reading.
+add_executable(dss_noise_sweep noise_sweep.cpp)
+target_link_libraries(dss_noise_sweep PRIVATE dss_drivers dss_emulators dss_hal_fake dss_warnings)
+add_test(NAME drivers.noise_sweep_delivers_nothing_wrong
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/noise-sweep --bin ${CMAKE_BINARY_DIR}/bin
+          --requests 300 --no-figure)
+set_tests_properties(drivers.noise_sweep_delivers_nothing_wrong PROPERTIES LABELS unit TIMEOUT 120)
