@@ -5,9 +5,11 @@ add_library(dss_host STATIC
   config.cpp
   fix_record.cpp
   frame_json.cpp
+  input_fields.cpp
   leap_seconds_file.cpp
   observation_log.cpp
-  solve_pipeline.cpp)
+  solve_pipeline.cpp
+  validated_json.cpp)
 target_include_directories(dss_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(dss_host PUBLIC dss_core dss_astro dss_protocol nlohmann_json::nlohmann_json
   PRIVATE dss_warnings)

@@ -1,140 +1,90 @@
 #include "host/config.hpp"
 
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
-#include "host/calibration_settings.hpp"
-#include "host/json_fields.hpp"
+#include "host/input_fields.hpp"
+#include "host/validated_json.hpp"
 
 namespace dss::host {
 
 namespace {
 
 using nlohmann::json;
-namespace jf = json_fields;
 
-bool parse_object(const json& root, Config& c, std::string& err) {
+bool parse_object(const json& root, FieldReader& in, Config& c) {
+  if (!in.known_keys(root, "")) return false;
   double m[9];
   bool present = false;
-  // c_sa: row-major 3x3.
-  if (const auto it = root.find("c_sa"); it != root.end() && !it->is_null()) {
-    if (!it->is_array() || it->size() != 3) {
-      err = "c_sa must be a 3x3 array (rows)";
-      return false;
-    }
-    for (int r = 0; r < 3; ++r) {
-      const json& row = (*it)[static_cast<std::size_t>(r)];
-      if (!row.is_array() || row.size() != 3) {
-        err = "c_sa[" + std::to_string(r) + "] must be an array of 3 numbers";
-        return false;
-      }
-      for (int k = 0; k < 3; ++k) {
-        const json& e = row[static_cast<std::size_t>(k)];
-        if (!e.is_number() || !std::isfinite(e.get<double>())) {
-          err = "c_sa[" + std::to_string(r) + "][" + std::to_string(k) + "] must be a finite number";
-          return false;
-        }
-        c.c_sa(r, k) = e.get<double>();
-      }
-    }
+  double rows[3][3];
+  if (!in.matrix3(root, "", "c_sa", rows, present)) return false;
+  if (present) {
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) c.c_sa(r, k) = rows[r][k];
     // A rotation, to a tolerance that allows printed values.
-    if ((c.c_sa * c.c_sa.transpose() - Mat3::Identity()).norm() > 1e-6 || c.c_sa.determinant() < 0) {
-      err = "c_sa must be a proper rotation matrix (orthonormal, det +1)";
-      return false;
-    }
+    if ((c.c_sa * c.c_sa.transpose() - Mat3::Identity()).norm() > 1e-6 || c.c_sa.determinant() < 0)
+      return in.fail("c_sa", "c_sa must be a proper rotation matrix (orthonormal, det +1)");
   }
   const json* o = nullptr;
-  if (!jf::object(root, "deflection", "", o, err)) return false;
+  if (!in.object(root, "", "deflection", o)) return false;
+  if (o && (!in.number_into(*o, "deflection", "xi_arcsec", c.xi_arcsec) ||
+            !in.number_into(*o, "deflection", "eta_arcsec", c.eta_arcsec)))
+    return false;
+  if (!in.object(root, "", "calibration", o)) return false;
   if (o) {
-    if (!jf::number_into(*o, "xi_arcsec", "deflection.", c.xi_arcsec, err) ||
-        !jf::number_into(*o, "eta_arcsec", "deflection.", c.eta_arcsec, err)) {
-      return false;
-    }
-  }
-  if (!jf::object(root, "calibration", "", o, err)) return false;
-  if (o) {
-    const std::string p = "calibration.";
-    if (!jf::number_array(*o, "r_x", p, 3, m, present, err)) return false;
+    const std::string p = "calibration";
+    if (!in.numbers(*o, p, "r_x", m, present)) return false;
     if (present) c.incl.r_x_rad = Vec3(m[0], m[1], m[2]);
-    if (!jf::number_array(*o, "r_y", p, 3, m, present, err)) return false;
+    if (!in.numbers(*o, p, "r_y", m, present)) return false;
     if (present) c.incl.r_y_rad = Vec3(m[0], m[1], m[2]);
-    if (!jf::number_into(*o, "dt_s", p, c.dt_s, err) ||
-        !jf::number_into(*o, "dphi_rad", p, c.dphi_rad, err) ||
-        !jf::number_into(*o, "T_cal_c", p, c.incl.t_cal_c, err)) {
+    if (!in.number_into(*o, p, "dt_s", c.dt_s) || !in.number_into(*o, p, "dphi_rad", c.dphi_rad) ||
+        !in.number_into(*o, p, "T_cal_c", c.incl.t_cal_c) ||
+        !in.numbers(*o, p, "S", c.incl.scale, present) ||
+        !in.numbers(*o, p, "K_S", c.incl.k_scale_per_c, present) ||
+        !in.numbers(*o, p, "K_Z", c.incl.k_zero_rad_per_c, present))
       return false;
-    }
-    if (!jf::number_array(*o, "S", p, 2, c.incl.scale, present, err) ||
-        !jf::number_array(*o, "K_S", p, 2, c.incl.k_scale_per_c, present, err) ||
-        !jf::number_array(*o, "K_Z", p, 2, c.incl.k_zero_rad_per_c, present, err)) {
-      return false;
-    }
   }
-  if (!jf::object(root, "eop", "", o, err)) return false;
+  if (!in.object(root, "", "eop", o)) return false;
   if (o) {
     double xp = 0, yp = 0, dx = 0, dy = 0;
-    if (!jf::number_into(*o, "dut1_s", "eop.", c.eop.dut1_s, err) ||
-        !jf::number_into(*o, "xp_arcsec", "eop.", xp, err) ||
-        !jf::number_into(*o, "yp_arcsec", "eop.", yp, err) ||
-        !jf::number_into(*o, "dx_mas", "eop.", dx, err) ||
-        !jf::number_into(*o, "dy_mas", "eop.", dy, err)) {
+    if (!in.number_into(*o, "eop", "dut1_s", c.eop.dut1_s) ||
+        !in.number_into(*o, "eop", "xp_arcsec", xp) || !in.number_into(*o, "eop", "yp_arcsec", yp) ||
+        !in.number_into(*o, "eop", "dx_mas", dx) || !in.number_into(*o, "eop", "dy_mas", dy))
       return false;
-    }
-    if (std::fabs(c.eop.dut1_s) > 1.0) {
-      err = "eop.dut1_s must be within +-1 s";
-      return false;
-    }
     c.eop.xp_rad = xp * kRadPerArcsec;
     c.eop.yp_rad = yp * kRadPerArcsec;
     c.eop.dx_rad = dx * kRadPerArcsec * 1e-3;
     c.eop.dy_rad = dy * kRadPerArcsec * 1e-3;
   }
-  if (!jf::object(root, "atmosphere", "", o, err)) return false;
+  if (!in.object(root, "", "atmosphere", o)) return false;
   if (o) {
-    const std::string p = "atmosphere.";
-    if (!jf::number_into(*o, "pressure_hpa", p, c.atmosphere.pressure_hpa, err) ||
-        !jf::number_into(*o, "temp_c", p, c.atmosphere.temp_c, err) ||
-        !jf::number_into(*o, "rh", p, c.atmosphere.rh, err) ||
-        !jf::number_into(*o, "wavelength_um", p, c.atmosphere.wavelength_um, err)) {
+    const std::string p = "atmosphere";
+    std::optional<std::string> model;
+    if (!in.number_into(*o, p, "pressure_hpa", c.atmosphere.pressure_hpa) ||
+        !in.number_into(*o, p, "temp_c", c.atmosphere.temp_c) ||
+        !in.number_into(*o, p, "rh", c.atmosphere.rh) ||
+        !in.number_into(*o, p, "wavelength_um", c.atmosphere.wavelength_um) ||
+        !in.string(*o, p, "model", model))
       return false;
-    }
-    if (c.atmosphere.pressure_hpa < 0.0 || c.atmosphere.rh < 0.0 || c.atmosphere.rh > 1.0 ||
-        c.atmosphere.wavelength_um <= 0.0 || c.atmosphere.temp_c < -150.0) {
-      err = "atmosphere: pressure_hpa >= 0, 0 <= rh <= 1, wavelength_um > 0, temp_c >= -150";
-      return false;
-    }
-    if (const auto it = o->find("model"); it != o->end() && !it->is_null()) {
-      const std::string mdl = it->is_string() ? it->get<std::string>() : "";
-      if (mdl == "refco") {
-        c.atmosphere.model = astro::RefractionModel::kRefco;
-      } else if (mdl == "bennett") {
-        c.atmosphere.model = astro::RefractionModel::kBennett;
-      } else {
-        err = "atmosphere.model must be \"refco\" or \"bennett\"";
-        return false;
-      }
-    }
+    if (model)
+      c.atmosphere.model = *model == "bennett" ? astro::RefractionModel::kBennett
+                                               : astro::RefractionModel::kRefco;
   }
-  if (!jf::object(root, "noise", "", o, err)) return false;
+  if (!in.object(root, "", "noise", o)) return false;
   if (o) {
     double ss = c.noise.sigma_star_rad / kRadPerArcsec, si = c.noise.sigma_incl_rad / kRadPerArcsec;
-    if (!jf::number_into(*o, "sigma_star_arcsec", "noise.", ss, err) ||
-        !jf::number_into(*o, "sigma_incl_arcsec", "noise.", si, err)) {
+    if (!in.number_into(*o, "noise", "sigma_star_arcsec", ss) ||
+        !in.number_into(*o, "noise", "sigma_incl_arcsec", si))
       return false;
-    }
-    if (ss < 0 || si < 0) {
-      err = "noise sigmas must be >= 0";
-      return false;
-    }
     c.noise.sigma_star_rad = ss * kRadPerArcsec;
     c.noise.sigma_incl_rad = si * kRadPerArcsec;
   }
-  if (const auto it = root.find("body"); it != root.end() && !it->is_null()) {
-    if (!it->is_string() || it->get<std::string>() != "earth") {
-      err = "body: only \"earth\" is supported";
-      return false;
-    }
-    c.body = "earth";
-  }
+  std::optional<std::string> body;
+  if (!in.string(root, "", "body", body)) return false;
+  if (body) c.body = *body;
   return true;
 }
 
@@ -143,10 +93,9 @@ bool parse_object(const json& root, Config& c, std::string& err) {
 ConfigParseResult parse_config(std::string_view text, Config& out, CalibrationRanges ranges) {
   ConfigParseResult r;
   json root;
-  try {
-    root = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
-    r.error = std::string("config: not valid JSON: ") + e.what();
+  KeyLines lines;
+  if (const JsonParseResult p = parse_json_checked(text, root, &lines); !p.ok) {
+    r.error = "config: " + p.error;
     return r;
   }
   if (!root.is_object()) {
@@ -154,17 +103,13 @@ ConfigParseResult parse_config(std::string_view text, Config& out, CalibrationRa
     return r;
   }
   Config c;
-  std::string err;
-  if (!parse_object(root, c, err)) {
-    r.error = "config: " + err;
+  FieldReader in(InputFile::kConfig, &lines);
+  if (ranges == CalibrationRanges::kUnchecked) in.skip_calibration_ranges();
+  if (!parse_object(root, in, c)) {
+    r.error = "config: " + in.error();
     return r;
   }
-  if (ranges == CalibrationRanges::kFirmware) {
-    if (const std::string e = calibration_range_error(calibration_settings(c)); !e.empty()) {
-      r.error = "config: " + e;
-      return r;
-    }
-  }
+  for (const std::string& w : in.warnings()) r.warnings.push_back("config: " + w);
   out = c;
   r.ok = true;
   return r;
@@ -172,11 +117,16 @@ ConfigParseResult parse_config(std::string_view text, Config& out, CalibrationRa
 
 ConfigParseResult load_config_file(const std::string& path, Config& out, CalibrationRanges ranges) {
   std::ifstream in(path);
-  if (!in) return ConfigParseResult{false, "config: cannot open " + path};
+  if (!in || std::filesystem::is_directory(path)) {
+    ConfigParseResult bad;
+    bad.error = "config: cannot open " + path + (in ? ": is a directory" : "");
+    return bad;
+  }
   std::stringstream ss;
   ss << in.rdbuf();
   ConfigParseResult r = parse_config(ss.str(), out, ranges);
   if (!r.ok) r.error = path + ": " + r.error;
+  for (const std::string& w : r.warnings) std::fprintf(stderr, "dss: %s: %s\n", path.c_str(), w.c_str());
   return r;
 }
 

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "astro/earth_orientation.hpp"
 #include "astro/refraction.hpp"
@@ -28,16 +29,19 @@ struct Config {
 
 struct ConfigParseResult {
   bool ok = false;
-  std::string error;  // "config: <what>" when !ok
+  std::string error;                  // "config: line N: <what>" when !ok
+  std::vector<std::string> warnings;  // unknown top-level keys (allowed, for newer files)
 };
 
 // Whether the calibration must lie within the firmware's ranges (protocol/settings.hpp). Only a
 // test of the firmware's own refusal (dss upload-calibration --no-local-check) turns it off.
 enum class CalibrationRanges : std::uint8_t { kFirmware, kUnchecked };
 
-// Parses the JSON text. Unknown fields are ignored (files may carry more); a known field of
-// the wrong type or size, a non-finite number, a calibration field outside the firmware's range,
-// an unsupported body or an unknown refraction model is an error. `out` is written only on success.
+// Parses the JSON text with the field table of host/input_fields.hpp: a field of the wrong type
+// or size, a value outside its range (the firmware's, for the fields the firmware holds), an
+// unknown key inside a known object, a duplicate key, an unsupported body or refraction model is
+// an error naming the line and field. Unknown top-level keys are warnings (files may carry more,
+// e.g. dss calibrate's result). `out` is written only on success.
 ConfigParseResult parse_config(std::string_view text, Config& out,
                                CalibrationRanges ranges = CalibrationRanges::kFirmware);
 

@@ -23,6 +23,10 @@ nlohmann::ordered_json to_json(const FixRecord& f) {
   return j;
 }
 
-std::string to_json_line(const FixRecord& f) { return to_json(f).dump(); }
+// Replacing bytes that are not UTF-8 instead of throwing: a line is written whatever an error
+// message quotes.
+std::string to_json_line(const FixRecord& f) {
+  return to_json(f).dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+}
 
 }  // namespace dss::host

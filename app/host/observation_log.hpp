@@ -44,9 +44,17 @@ struct ObservationFrame {
 };
 
 // Parses "YYYY-MM-DDThh:mm:ss[.ffffff]Z" (second 60 allowed on a leap-second day; up to 6
-// fraction digits, more are rounded). Returns false on anything else.
+// fraction digits, more are rounded). Returns false on anything else, with the reason in `why`
+// when given ("is not ISO 8601 UTC ...", "... 2021-06-01 does not end with a leap second").
 bool parse_iso8601_utc(std::string_view text, astro::UtcTime& out,
-                       const astro::LeapSecondTable& table = astro::LeapSecondTable::builtin());
+                       const astro::LeapSecondTable& table = astro::LeapSecondTable::builtin(),
+                       std::string* why = nullptr);
+// Empty when `t` lies where `table` knows TAI - UTC (1972-01-01 to the table's expiry), else
+// the reason ("is before 1972-01-01, ...").
+std::string time_span_error(const astro::UtcTime& t, const astro::LeapSecondTable& table);
+
+// Longest log line read (a frame of 1000 stars takes about 150 kB); longer lines are malformed.
+inline constexpr std::size_t kMaxLogLineBytes = 1u << 20;
 // Formats with millisecond precision when exact, else microseconds.
 std::string format_iso8601_utc(const astro::UtcTime& t);
 
@@ -54,6 +62,7 @@ struct LogLineResult {
   std::optional<ObservationFrame> frame;  // set when the line is a valid frame
   std::string error;                      // set when it is not: "line N: <what>"
   std::optional<std::string> t;           // the line's "t" if it could be read
+  std::vector<std::string> warnings;      // unknown top-level keys (allowed, ignored)
 };
 
 // One line. Blank lines are the caller's to skip. `table` decides which days may have a

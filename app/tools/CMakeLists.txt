@@ -11,6 +11,7 @@ add_executable(dss
   cmd_simulate.cpp
   cmd_solve.cpp
   cmd_upload_calibration.cpp
+  output_file.cpp
   port_spec.cpp)
 target_include_directories(dss PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(dss PRIVATE dss_host dss_calib dss_host_catalog dss_host_sim dss_astro_iau2000a dss_sim

@@ -15,6 +15,7 @@
 #include "host/leap_seconds_file.hpp"
 #include "host/observation_log.hpp"
 #include "host/solve_pipeline.hpp"
+#include "tools/output_file.hpp"
 #include "tools/subcommands.hpp"
 
 namespace dss::tools {
@@ -108,7 +109,7 @@ int run_solve(int argc, char** argv) {
     const host::ConfigParseResult r = host::load_config_file(config_path, config);
     if (!r.ok) {
       std::fprintf(stderr, "dss solve: %s\n", r.error.c_str());
-      return 2;
+      return kExitRejected;
     }
   }
   astro::LeapSecondTable leap_table = astro::LeapSecondTable::builtin();
@@ -116,16 +117,16 @@ int run_solve(int argc, char** argv) {
     std::string error;
     if (!host::load_leap_seconds_file(leap_seconds_path, leap_table, error)) {
       std::fprintf(stderr, "dss solve: %s\n", error.c_str());
-      return 2;
+      return kExitRejected;
     }
   }
   std::ifstream file;
   std::istream* in = &std::cin;
   if (log_path != "-") {
-    file.open(log_path);
-    if (!file) {
-      std::fprintf(stderr, "dss solve: cannot open log %s\n", log_path.c_str());
-      return 2;
+    std::string error;
+    if (!open_input_file(log_path, file, error)) {
+      std::fprintf(stderr, "dss solve: log: %s\n", error.c_str());
+      return kExitRejected;
     }
     in = &file;
   }
@@ -146,13 +147,16 @@ int run_solve(int argc, char** argv) {
   std::vector<const host::ObservationFrame*> group;
   std::map<std::int32_t, std::vector<const host::ObservationFrame*>> by_orientation;
   std::vector<std::int32_t> orientation_order;
-  int frames_read = 0, frames_without_temp = 0;
+  int frames_read = 0, frames_without_temp = 0, warnings = 0;
+  constexpr int kMaxWarnings = 5;
   while (reader.next(line)) {
     if (!line.frame) {
       emit_malformed(line, counts);
       continue;
     }
     ++frames_read;
+    for (const std::string& w : line.warnings)
+      if (++warnings <= kMaxWarnings) std::fprintf(stderr, "dss solve: %s\n", w.c_str());
     if (line.frame->incl && !line.frame->incl->temp_c && ++frames_without_temp <= 5)
       std::fprintf(stderr, "dss solve: line %d: no incl.temp_c: taken at T_cal_c = %g deg C\n",
                    line.frame->line, config.incl.t_cal_c);

@@ -1,3 +1,10 @@
 add_executable(dss_host_tests test_frame_json.cpp)
 target_link_libraries(dss_host_tests PRIVATE dss_host GTest::gtest_main dss_warnings)
 gtest_discover_tests(dss_host_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# The host tools under hostile input (docs/host-inputs.md), run on the dss binary of this build.
+if(TARGET dss)
+  add_test(NAME host.hostile_inputs
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_hostile_inputs.py $<TARGET_FILE:dss>)
+  set_tests_properties(host.hostile_inputs PROPERTIES LABELS unit TIMEOUT 120)
+endif()
