@@ -15,6 +15,7 @@
 #include "calib/report.hpp"
 #include "calib/result_json.hpp"
 #include "host/config.hpp"
+#include "tools/output_file.hpp"
 #include "tools/subcommands.hpp"
 
 namespace dss::tools {
@@ -105,10 +106,16 @@ int run_calibrate(int argc, char** argv) {
     std::fprintf(stderr, "dss calibrate: %s\n", cr.error.c_str());
     return 1;
   }
-  std::ifstream log(log_path);
-  if (!log) {
-    std::fprintf(stderr, "dss calibrate: cannot open log '%s'\n", log_path.c_str());
-    return 1;
+  if (const std::string overlap =
+          output_overlap_error({config_path, log_path}, {report_path, dump_path});
+      !overlap.empty()) {
+    std::fprintf(stderr, "dss calibrate: %s\n", overlap.c_str());
+    return kExitUsage;
+  }
+  std::ifstream log;
+  if (!open_input_file(log_path, log, error)) {
+    std::fprintf(stderr, "dss calibrate: log: %s\n", error.c_str());
+    return kExitRejected;
   }
   std::fprintf(stderr, "dss calibrate: reading %s\n", log_path.c_str());
   calib::Campaign campaign;
@@ -146,27 +153,26 @@ int run_calibrate(int argc, char** argv) {
     return 1;
   }
   if (!dump_path.empty()) {
-    std::ofstream dump(dump_path);
-    dump << calib::campaign_to_json(campaign, start, options.fit, result.inlier).dump() << "\n";
-    if (!dump) {
-      std::fprintf(stderr, "dss calibrate: cannot write '%s'\n", dump_path.c_str());
-      return 1;
+    OutputFile dump(dump_path);
+    if (!dump.write(calib::campaign_to_json(campaign, start, options.fit, result.inlier).dump() + "\n") ||
+        !dump.commit()) {
+      std::fprintf(stderr, "dss calibrate: %s\n", dump.error().c_str());
+      return kExitRejected;
     }
   }
   const std::string report = calib::format_report(result);
   if (report_path.empty()) {
     std::fputs(report.c_str(), stderr);
   } else {
-    std::ofstream rep(report_path);
-    rep << report;
-    if (!rep) {
-      std::fprintf(stderr, "dss calibrate: cannot write report '%s'\n", report_path.c_str());
-      return 1;
+    OutputFile rep(report_path);
+    if (!rep.write(report) || !rep.commit()) {
+      std::fprintf(stderr, "dss calibrate: report: %s\n", rep.error().c_str());
+      return kExitRejected;
     }
     std::fprintf(stderr, "dss calibrate: report written to %s\n", report_path.c_str());
   }
   std::printf("%s\n", calib::result_to_json(result).dump(2).c_str());
-  return 0;
+  return finish_stdout("dss calibrate", kExitOk);
 }
 
 }  // namespace dss::tools

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "host/frame_json.hpp"
+#include "tools/output_file.hpp"
 #include "tools/subcommands.hpp"
 
 namespace dss::tools {
@@ -38,7 +39,7 @@ int run_decode(int argc, char** argv) {
         if (fixes_only && j["type"] != "fix") return;
         std::fputs(j.dump().c_str(), stdout);
         std::fputc('\n', stdout);
-        std::fflush(stdout);  // live use behind a pipe
+        std::fflush(stdout);  // live use behind a pipe (a failed write is reported at the end)
       },
       [&](std::uint64_t offset, const std::string& what) {
         if (!quiet) std::fprintf(stderr, "dss decode: byte %" PRIu64 ": %s\n",
@@ -69,7 +70,9 @@ int run_decode(int argc, char** argv) {
                c.fixes, c.statuses, c.acks, c.naks, c.settings, decoder.bad_frames(), fc.bad_crc,
                fc.truncated, fc.overruns, fc.too_short, fc.bad_version, c.bad_payloads,
                c.unterminated, c.implausible_fixes, c.unknown_ids);
-  return strict && (decoder.bad_frames() > 0 || c.implausible_fixes > 0) ? 1 : 0;
+  return finish_stdout("dss decode",
+                       strict && (decoder.bad_frames() > 0 || c.implausible_fixes > 0) ? kExitRejected
+                                                                                       : kExitOk);
 }
 
 }  // namespace dss::tools

@@ -12,6 +12,7 @@
 #include "core/geodesy.hpp"
 #include "host/fix_record.hpp"
 #include "sim/synthetic_frame.hpp"
+#include "tools/output_file.hpp"
 #include "tools/subcommands.hpp"
 
 namespace dss::tools {
@@ -90,7 +91,7 @@ int run_demo(int argc, char** argv) {
                  "dss demo: %d/%d fixes; RMS error %.1f m, RMS predicted sigma_geo %.1f m\n",
                  n_ok, frames, std::sqrt(sum_err2 / n_ok), std::sqrt(sum_sigma2 / n_ok));
   }
-  return n_ok == frames ? 0 : 1;
+  return finish_stdout("dss demo", n_ok == frames ? kExitOk : kExitRejected);
 }
 
 }  // namespace dss::tools

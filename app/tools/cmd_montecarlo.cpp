@@ -16,6 +16,7 @@
 #include "sim/montecarlo.hpp"
 #include "sim/performance_map.hpp"
 #include "sim/sky_source.hpp"
+#include "tools/output_file.hpp"
 #include "tools/progress_bar.hpp"
 #include "tools/subcommands.hpp"
 
@@ -54,18 +55,11 @@ struct Options {
 
 // Writes a file only when the whole text is ready, so a failed run leaves nothing half-written.
 bool write_file(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "w");
-  if (f == nullptr) {
-    std::fprintf(stderr, "dss montecarlo: cannot write %s\n", path.c_str());
+  OutputFile f(path.string());
+  if (!f.write(text) || !f.commit()) {
+    std::fprintf(stderr, "dss montecarlo: %s\n", f.error().c_str());
     return false;
   }
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  if (std::fclose(f) != 0 || !ok) {
-    std::fprintf(stderr, "dss montecarlo: cannot write %s\n", path.c_str());
-    return false;
-  }
-  std::filesystem::rename(tmp, path);
   std::fprintf(stderr, "dss montecarlo: wrote %s\n", path.c_str());
   return true;
 }

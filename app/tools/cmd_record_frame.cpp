@@ -11,6 +11,7 @@
 #include "firmware/recorded_frame.hpp"
 #include "hil/real_sky.hpp"
 #include "sim/synthetic_frame.hpp"
+#include "tools/output_file.hpp"
 #include "tools/subcommands.hpp"
 
 namespace dss::tools {
@@ -70,13 +71,15 @@ int run_record_frame(int argc, char** argv) {
   f.temp_c = 20.0;
   std::uint8_t buf[firmware::kMaxRecordedFrame];
   const std::size_t len = firmware::write_recorded_frame(f, buf, sizeof buf);
-  std::FILE* out = len ? std::fopen(path.c_str(), "wb") : nullptr;
-  if (!out || std::fwrite(buf, 1, len, out) != len) {
-    std::fprintf(stderr, "dss record-frame: cannot write %s\n", path.c_str());
-    if (out) std::fclose(out);
-    return 1;
+  if (len == 0) {
+    std::fprintf(stderr, "dss record-frame: the frame does not fit a recorded frame\n");
+    return kExitRejected;
   }
-  std::fclose(out);
+  OutputFile out(path);
+  if (!out.write(std::string(reinterpret_cast<const char*>(buf), len)) || !out.commit()) {
+    std::fprintf(stderr, "dss record-frame: %s\n", out.error().c_str());
+    return kExitRejected;
+  }
   std::fprintf(stderr, "dss record-frame: %zu stars, %zu bytes -> %s\n", seen.size(), len, path.c_str());
   return 0;
 }

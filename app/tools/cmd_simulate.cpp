@@ -20,6 +20,7 @@
 #include "sim/orientation_plan.hpp"
 #include "sim/random.hpp"
 #include "sim/scene_simulator.hpp"
+#include "tools/output_file.hpp"
 #include "tools/progress_bar.hpp"
 #include "tools/subcommands.hpp"
 
@@ -50,25 +51,15 @@ sim::SextantCalibration random_calibration(std::uint64_t seed) {
   return c;
 }
 
-// Writes `text` to `path` through a temporary file, so a failed run leaves no partial output.
-bool write_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out || !(out << text) || !out.flush()) {
-      std::fprintf(stderr, "dss simulate: cannot write %s\n", path.c_str());
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      return false;
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::fprintf(stderr, "dss simulate: cannot write %s: %s\n", path.c_str(), ec.message().c_str());
-    return false;
-  }
-  return true;
+// Both outputs through temporaries: neither is replaced unless both were written whole.
+bool write_outputs(const std::string& log_path, const std::string& log,
+                   const std::string& truth_path, const std::string& truth) {
+  OutputFile log_file(log_path), truth_file(truth_path);
+  if (log_file.write(log) && truth_file.write(truth) && log_file.commit() && truth_file.commit())
+    return true;
+  std::fprintf(stderr, "dss simulate: %s\n",
+               (!log_file.ok() ? log_file.error() : truth_file.error()).c_str());
+  return false;
 }
 
 }  // namespace
@@ -151,20 +142,35 @@ int run_simulate(int argc, char** argv) {
   app.add_option("--seed", seed, "random seed");
   app.get_formatter()->column_width(32);
   CLI11_PARSE(app, argc, argv);
+  if (const std::string overlap = output_overlap_error({config_path}, {log_path, truth_path});
+      !overlap.empty()) {
+    std::fprintf(stderr, "dss simulate: %s\n", overlap.c_str());
+    return kExitUsage;
+  }
 
   host::Config cfg;
   if (!config_path.empty()) {
     const host::ConfigParseResult r = host::load_config_file(config_path, cfg);
     if (!r.ok) {
       std::fprintf(stderr, "dss simulate: %s\n", r.error.c_str());
-      return 2;
+      return kExitRejected;
     }
   }
   astro::UtcTime t0;
-  if (!host::parse_iso8601_utc(start, t0)) {
-    std::fprintf(stderr, "dss simulate: --start '%s' is not an ISO 8601 UTC time (…Z)\n",
-                 start.c_str());
-    return 2;
+  std::string why;
+  if (!host::parse_iso8601_utc(start, t0, astro::LeapSecondTable::builtin(), &why)) {
+    std::fprintf(stderr, "dss simulate: --start '%s' %s\n", start.c_str(), why.c_str());
+    return kExitUsage;
+  }
+  astro::UtcTime t_end = t0;
+  t_end.t_utc_us += std::llround(duration_s * 1e6);
+  for (const astro::UtcTime& t : {t0, t_end}) {
+    // A log that dss solve would refuse is not written.
+    if (const std::string e = host::time_span_error(t, astro::LeapSecondTable::builtin()); !e.empty()) {
+      std::fprintf(stderr, "dss simulate: the log's time %s %s\n", host::format_iso8601_utc(t).c_str(),
+                   e.c_str());
+      return kExitUsage;
+    }
   }
   if (plan_name == "headings" && (headings_deg.empty() || headings_deg.size() > 10000)) {
     std::fprintf(stderr, "dss simulate: --headings-deg needs 1 to 10000 values\n");
@@ -260,9 +266,7 @@ int run_simulate(int argc, char** argv) {
     return 1;
   }
   const ordered_json truth = host::truth_json(lat_deg, lon_deg, h_m, scene.calibration);
-  if (!write_atomically(log_path, log) || !write_atomically(truth_path, truth.dump(2) + "\n")) {
-    return 1;
-  }
+  if (!write_outputs(log_path, log, truth_path, truth.dump(2) + "\n")) return kExitRejected;
   std::fprintf(stderr,
                "dss simulate: %ld frames (%zu orientations, plan %s) written to %s, truth to %s%s\n",
                written, plan.size(), plan_name.c_str(), log_path.c_str(), truth_path.c_str(),

@@ -27,6 +27,7 @@ struct Counts {
 };
 
 void emit(const host::FixRecord& fix, Counts& counts) {
+  if (std::ferror(stdout)) return;  // a failed write is reported once, at the end
   std::printf("%s\n", host::to_json_line(fix).c_str());
   if (fix.valid) {
     ++counts.fixes_valid;
@@ -71,7 +72,7 @@ int run_solve(int argc, char** argv) {
   app.name("dss solve");
   std::string config_path, log_path, nutation = "2000b", leap_seconds_path;
   int batch = 1;
-  bool per_orientation = false, unit_norm = false, no_diurnal = false;
+  bool per_orientation = false, unit_norm = false, no_diurnal = false, strict = false;
   double fast_path_max_s = 60.0, height_m = 0.0, identify_tolerance_arcsec = 120.0;
   app.add_option("--config", config_path,
                  "configuration JSON (DESIGN.md §4); every field optional, omitted = defaults");
@@ -101,6 +102,11 @@ int run_solve(int argc, char** argv) {
   app.add_option("--leap-seconds", leap_seconds_path,
                  "leap-second table in the IERS leap-seconds.list format (e.g. tzdata's "
                  "/usr/share/zoneinfo/leap-seconds.list); default: the built-in table");
+  app.add_flag("--strict", strict, "stop at the first malformed line (exit status 1)");
+  app.footer(
+      "Exit status: 0 when every line gave a valid fix; 1 when any line was malformed or "
+      "gave no valid fix (all lines malformed included), an input could not be read or stdout "
+      "not written; 2 for a wrong command line (docs/host-inputs.md).");
   app.get_formatter()->column_width(30);
   CLI11_PARSE(app, argc, argv);
 
@@ -152,6 +158,10 @@ int run_solve(int argc, char** argv) {
   while (reader.next(line)) {
     if (!line.frame) {
       emit_malformed(line, counts);
+      if (strict) {
+        std::fprintf(stderr, "dss solve: --strict: stopped at line %d\n", reader.lines_read());
+        return finish_stdout("dss solve", kExitRejected);
+      }
       continue;
     }
     ++frames_read;
@@ -202,7 +212,10 @@ int run_solve(int argc, char** argv) {
                cc.by_id, cc.id_unknown, by(IdentifyStatus::kMatched),
                by(IdentifyStatus::kAmbiguous), by(IdentifyStatus::kNoMatch),
                by(IdentifyStatus::kMagnitudeMismatch), cc.no_attitude);
-  return 0;
+  if (frames_read == 0 && reader.malformed() == 0)
+    std::fprintf(stderr, "dss solve: the log has no frames\n");
+  const bool all_good = counts.fixes_invalid == 0 && counts.fixes_valid > 0;
+  return finish_stdout("dss solve", all_good ? kExitOk : kExitRejected);
 }
 
 }  // namespace dss::tools

@@ -21,6 +21,7 @@
 #include "protocol/messages.hpp"
 #include "protocol/settings.hpp"
 #include "tools/port_spec.hpp"
+#include "tools/output_file.hpp"
 #include "tools/subcommands.hpp"
 
 namespace dss::tools {
@@ -271,7 +272,7 @@ int run_upload_calibration(int argc, char** argv) {
   }
   std::fprintf(stderr, "dss upload-calibration: acknowledged and read back (settings CRC 0x%08x)\n",
                reply->ack_msg.settings_crc);
-  return 0;
+  return finish_stdout("dss upload-calibration", kExitOk);
 }
 
 }  // namespace dss::tools

@@ -1,6 +1,7 @@
 // `dss`: the host tools of the digital star sextant, one subcommand each.
 #include <cstdio>
 #include <cstring>
+#include <exception>
 
 #include "tools/subcommands.hpp"
 
@@ -41,6 +42,23 @@ void usage(std::FILE* out) {
                "usage: dss <command> [options]   (dss <command> --help for its options)\n\n"
                "commands:\n");
   for (const Subcommand& c : kSubcommands) std::fprintf(out, "  %-20s %s\n", c.name, c.summary);
+  std::fprintf(out,
+               "\nexit status (every command, docs/host-inputs.md):\n"
+               "  0  success: every input accepted and a result written\n"
+               "  1  some input rejected, no result, or an output could not be written\n"
+               "  2  usage: the command line itself is wrong\n");
+}
+
+// CLI11 reports its command-line errors with codes 100-127; the policy has one code for them.
+int usage_policy(int code) { return code >= 100 && code <= 127 ? 2 : code; }
+
+int run_guarded(const Subcommand& c, int argc, char** argv) {
+  try {
+    return usage_policy(c.run(argc, argv));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dss %s: %s\n", c.name, e.what());
+    return 1;
+  }
 }
 
 }  // namespace
@@ -56,7 +74,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   for (const Subcommand& c : kSubcommands) {
-    if (!std::strcmp(argv[1], c.name)) return c.run(argc - 1, argv + 1);
+    if (!std::strcmp(argv[1], c.name)) return run_guarded(c, argc - 1, argv + 1);
   }
   std::fprintf(stderr, "dss: unknown command '%s'\n\n", argv[1]);
   usage(stderr);

@@ -98,11 +98,17 @@ bool OutputFile::commit() {
 
 int finish_stdout(const char* tool, int code) {
   errno = 0;
-  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
-    std::fprintf(stderr, "%s: writing stdout: %s\n", tool, std::strerror(errno ? errno : EIO));
-    return kExitRejected;
+  if (std::fflush(stdout) == 0 && !std::ferror(stdout)) return code;
+  int err = errno;
+  if (err == 0) {
+    // The failure happened inside an earlier printf and its errno is gone: one more byte
+    // (the output is lost already) says why.
+    std::clearerr(stdout);
+    std::fputc('\n', stdout);
+    err = std::fflush(stdout) != 0 ? errno : 0;
   }
-  return code;
+  std::fprintf(stderr, "%s: writing stdout: %s\n", tool, std::strerror(err ? err : EIO));
+  return kExitRejected;
 }
 
 }  // namespace dss::tools

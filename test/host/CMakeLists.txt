@@ -8,3 +8,8 @@ if(TARGET dss)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_hostile_inputs.py $<TARGET_FILE:dss>)
   set_tests_properties(host.hostile_inputs PROPERTIES LABELS unit TIMEOUT 120)
 endif()
+if(TARGET dss)
+  add_test(NAME host.outputs
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_outputs.py $<TARGET_FILE:dss>)
+  set_tests_properties(host.outputs PROPERTIES LABELS unit TIMEOUT 300)
+endif()
