@@ -13,7 +13,9 @@
 #include "host/fix_record.hpp"
 #include "sim/synthetic_frame.hpp"
 #include "tools/output_file.hpp"
+#include "tools/progress_bar.hpp"
 #include "tools/subcommands.hpp"
+#include "tools/work_budget.hpp"
 
 namespace dss::tools {
 
@@ -34,8 +36,13 @@ int run_demo(int argc, char** argv) {
   app.add_option("--tilt-sigma-deg", tilt_sigma_deg, "boresight tilt from zenith, 1 sigma")
       ->check(CLI::Range(0.0, 20.0));
   app.add_flag("--unit-norm", unit_norm, "use the exact unit-norm (Lagrange) solve");
+  bool force = false;
+  app.add_flag("--force", force, "run even when the estimated work is above the limit (600 s)");
   app.get_formatter()->column_width(30);
   CLI11_PARSE(app, argc, argv);
+  // Measured: 20 000 frames of 64 stars in 0.65 s, fix lines included (1 us a star, rounded up).
+  if (!work_allowed("dss demo", {1.0 * frames, "frames", 1e-6 * frames * stars, 0.0}, force))
+    return kExitUsage;
 
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
@@ -52,7 +59,9 @@ int run_demo(int argc, char** argv) {
   StarBatch batch;
   double sum_err2 = 0.0, sum_sigma2 = 0.0;
   int n_ok = 0;
+  ProgressBar bar("dss demo");
   for (int f = 0; f < frames; ++f) {
+    if ((f & 255) == 0) bar.update(f, frames);
     scene.heading_rad = 2.0 * kPi * u01(rng);
     scene.beta_rad = tilt_sigma_deg * kRadPerDeg * n01(rng);
     scene.gamma_rad = tilt_sigma_deg * kRadPerDeg * n01(rng);
@@ -86,6 +95,7 @@ int run_demo(int argc, char** argv) {
       std::printf("%s\n", host::to_json_line(rec).c_str());
     }
   }
+  bar.update(frames, frames);
   if (n_ok > 0) {
     std::fprintf(stderr,
                  "dss demo: %d/%d fixes; RMS error %.1f m, RMS predicted sigma_geo %.1f m\n",

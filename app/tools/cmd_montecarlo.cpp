@@ -18,6 +18,7 @@
 #include "sim/sky_source.hpp"
 #include "tools/output_file.hpp"
 #include "tools/progress_bar.hpp"
+#include "tools/work_budget.hpp"
 #include "tools/subcommands.hpp"
 
 namespace dss::tools {
@@ -53,6 +54,26 @@ struct Options {
   bool fixed_sky = false;
 };
 
+// The sizes of each figure (options, else the figure's default or --quick size).
+int sweep_steps(const Options& o) { return o.steps > 0 ? o.steps : (o.quick ? 60 : 300); }
+int sweep_images(const Options& o) { return o.images > 0 ? o.images : (o.quick ? 250 : 500); }
+int fig9_images(const Options& o) { return o.images > 0 ? o.images : 500; }
+int map_grid(const Options& o) { return o.grid > 0 ? o.grid : (o.quick ? 9 : 31); }
+int map_trials(const Options& o) { return o.trials > 0 ? o.trials : (o.quick ? 100 : 500); }
+
+// Solves the run makes; each costs about 0.3 us per star on one core (fig 7, 400 000 images of
+// 10 stars: 641 000 fixes/s on one thread; rounded up).
+WorkEstimate montecarlo_work(const Options& o, int threads) {
+  double solves = 0.0;
+  switch (o.figure) {
+    case 7: solves = 1.0 * sweep_steps(o) * sweep_images(o); break;
+    case 8: solves = 1.0 * sweep_steps(o) * sweep_images(o) * static_cast<double>(o.headings_deg.size()); break;
+    case 9: solves = fig9_images(o); break;
+    default: solves = 2.0 * map_grid(o) * map_grid(o) * map_trials(o); break;
+  }
+  return {solves, "solves", solves * 0.3e-6 * o.max_stars / threads, 0.0};
+}
+
 // Writes a file only when the whole text is ready, so a failed run leaves nothing half-written.
 bool write_file(const std::filesystem::path& path, const std::string& text) {
   OutputFile f(path.string());
@@ -86,6 +107,13 @@ struct Timer {
 void report_throughput(const char* what, long fixes, double seconds, int threads) {
   std::fprintf(stderr, "dss montecarlo: %s: %ld fixes in %.3f s on %d threads: %.0f fixes/s\n",
                what, fixes, seconds, threads, static_cast<double>(fixes) / seconds);
+}
+
+// A run in which no image gave a fix writes no table (it would be all zeros).
+int no_fixes(const char* what, const Options& o) {
+  std::fprintf(stderr, "dss montecarlo: %s: no image gave a fix (too few stars of V <= %.1f in the "
+               "field); nothing written\n", what, o.mag_limit);
+  return kExitRejected;
 }
 
 long count_fixes(const std::vector<StepResult>& results) {
@@ -143,8 +171,8 @@ int run_sweep_figure(const Options& o, const sim::SkySource& sky, SweepConfig co
     orient.tilt_model = TiltModel::kGaussianPerAxis;
     orient.tilt_rad = o.tilt_sigma_deg * kRadPerDeg;
   }
-  const int n_steps = o.steps > 0 ? o.steps : (o.quick ? 60 : 300);
-  const int images = o.images > 0 ? o.images : (o.quick ? 250 : 500);
+  const int n_steps = sweep_steps(o);
+  const int images = sweep_images(o);
   const std::vector<StepSpec> steps =
       sim::equal_noise_steps(config, n_steps, o.noise_min_m, o.noise_max_m, n_orient, images);
   ProgressBar bar(fig8 ? "fig8" : "fig7");
@@ -152,6 +180,7 @@ int run_sweep_figure(const Options& o, const sim::SkySource& sky, SweepConfig co
   const std::vector<StepResult> results = sim::run_sweep(
       sky, config, orient, steps, {}, [&](long d, long t) { bar.update(d, t); });
   const double secs = timer.seconds();
+  if (count_fixes(results) == 0) return no_fixes(fig8 ? "fig8" : "fig7", o);
   const std::string name = fig8 ? "fig8.csv" : "fig7.csv";
   if (!write_file(std::filesystem::path(o.out_dir) / name, sweep_csv(config, steps, results))) {
     return 1;
@@ -191,12 +220,13 @@ int run_fig9(const Options& o, const sim::SkySource& sky, SweepConfig config) {
   OrientationSpec orient;
   orient.tilt_rad = o.tilt_sigma_deg * kRadPerDeg;
   const double sigma = sim::noise_rad_from_m(config, o.fig9_noise_m);
-  const int images = o.images > 0 ? o.images : 500;
+  const int images = fig9_images(o);
   const StepSpec step{sigma, sigma, 1, images, true};
   const Timer timer;
   const std::vector<StepResult> results = sim::run_sweep(sky, config, orient, {&step, 1}, {}, {});
   const double secs = timer.seconds();
   const StepResult& r = results.front();
+  if (r.n_fixes == 0) return no_fixes("fig9", o);
   std::string points = "north_m,east_m\n";
   for (const Vec2& p : r.points_m) points += fmt("%.4f,%.4f\n", p(0), p(1));
   std::string curves = "curve,north_m,east_m\n";
@@ -238,8 +268,8 @@ int run_fig10(const Options& o, const sim::SkySource& sky, SweepConfig config) {
       {"strapdown", TiltModel::kUniformAngle, 10.0, 1.3, 0.0038 * 3600.0, 1580.0},
       {"articulate", TiltModel::kUniformAngle, 0.02, 1.5, 3.6, 241.0},
   };
-  const int grid = o.grid > 0 ? o.grid : (o.quick ? 9 : 31);
-  const int trials = o.trials > 0 ? o.trials : (o.quick ? 100 : 500);
+  const int grid = map_grid(o);
+  const int trials = map_trials(o);
   const std::vector<StepSpec> steps = sim::grid_steps(grid, o.grid_min_arcsec, o.grid_max_arcsec);
   std::string map =
       "mechanization,sigma_star_arcsec,sigma_incl_arcsec,pred_geo_m,emp_geo_m,n_fixes\n";
@@ -305,13 +335,14 @@ int run_fig10(const Options& o, const sim::SkySource& sky, SweepConfig config) {
     }
   }
   const double secs = timer.seconds();
+  if (fixes == 0) return no_fixes("fig10", o);
   const std::filesystem::path dir(o.out_dir);
   if (!write_file(dir / "fig10_map.csv", map) || !write_file(dir / "fig10_threshold.csv", thresholds)) {
     return 1;
   }
   std::fputs(thresholds.c_str(), stdout);
   report_throughput("fig10", fixes, secs, config.threads);
-  return 0;
+  return finish_stdout("dss montecarlo", kExitOk);
 }
 
 }  // namespace
@@ -367,6 +398,8 @@ int run_montecarlo(int argc, char** argv) {
                "sidereal time)");
   app.add_flag("--unit-norm", o.unit_norm,
                "solve with the exact unit-norm solve (eq. 17-22) instead of eq. 25");
+  bool force = false;
+  app.add_flag("--force", force, "run even when the estimated work is above the limit (600 s)");
   app.get_formatter()->column_width(34);
   CLI11_PARSE(app, argc, argv);
   if (o.noise_max_m < o.noise_min_m || o.grid_max_arcsec < o.grid_min_arcsec) {
@@ -396,6 +429,7 @@ int run_montecarlo(int argc, char** argv) {
   const unsigned hw = std::thread::hardware_concurrency();
   config.threads = o.threads > 0 ? o.threads : static_cast<int>(hw > 0 ? hw : 1);
 
+  if (!work_allowed("dss montecarlo", montecarlo_work(o, config.threads), force)) return kExitUsage;
   const Timer sky_timer;
   const sim::StarListSky sky = o.sky == "catalog" ? sim::make_catalog_sky(o.mag_limit)
                                                   : sim::make_synthetic_sky(o.mag_limit, o.seed);
@@ -403,6 +437,11 @@ int run_montecarlo(int argc, char** argv) {
                o.sky.c_str(), sky.stars().size(), o.mag_limit, sky_timer.seconds(),
                config.camera.full_fov_x_rad() * kDegPerRad,
                config.camera.full_fov_y_rad() * kDegPerRad);
+  if (sky.stars().size() < 3) {
+    std::fprintf(stderr, "dss montecarlo: the sky has %zu stars of V <= %.1f: no image can be "
+                 "solved (a fix needs 3 stars); raise --mag-limit\n", sky.stars().size(), o.mag_limit);
+    return kExitRejected;
+  }
   if (!o.write_sky.empty()) {
     std::string csv = "id,x,y,z,v_mag\n";
     for (const sim::SkyStar& st : sky.stars()) {

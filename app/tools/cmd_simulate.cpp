@@ -23,6 +23,7 @@
 #include "tools/output_file.hpp"
 #include "tools/progress_bar.hpp"
 #include "tools/subcommands.hpp"
+#include "tools/work_budget.hpp"
 
 namespace dss::tools {
 
@@ -140,6 +141,8 @@ int run_simulate(int argc, char** argv) {
   app.add_flag("--ids-only", ids_only,
                "write only star ids (the solver then looks stars up in the built-in catalog)");
   app.add_option("--seed", seed, "random seed");
+  bool force = false;
+  app.add_flag("--force", force, "run even when the estimated work (600 s) or log (1 GB) is above the limit");
   app.get_formatter()->column_width(32);
   CLI11_PARSE(app, argc, argv);
   if (const std::string overlap = output_overlap_error({config_path}, {log_path, truth_path});
@@ -236,6 +239,11 @@ int run_simulate(int argc, char** argv) {
     return 2;
   }
 
+  // Measured: 5000 frames of 10 stars in 0.7 s (0.2 ms a frame, rounded up) and 250 + 230
+  // bytes a star per frame of log, all held in memory until it is written.
+  const auto frames = static_cast<double>(n_frames);
+  const WorkEstimate work{frames, "frames", frames * 0.2e-3, frames * (250.0 + 230.0 * max_stars)};
+  if (!work_allowed("dss simulate", work, force)) return kExitUsage;
   const sim::StarListSky sky = sim::make_catalog_sky(mag_limit);
   const sim::SceneSimulator simulator(scene, sky);
   sim::Xoshiro256pp rng(seed);

@@ -13,3 +13,8 @@ if(TARGET dss)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_outputs.py $<TARGET_FILE:dss>)
   set_tests_properties(host.outputs PROPERTIES LABELS unit TIMEOUT 300)
 endif()
+if(TARGET dss)
+  add_test(NAME host.limits
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_limits.py $<TARGET_FILE:dss>)
+  set_tests_properties(host.limits PROPERTIES LABELS unit TIMEOUT 300)
+endif()
