@@ -5,6 +5,7 @@ add_executable(dss
   cmd_decode.cpp
   cmd_demo.cpp
   cmd_hil.cpp
+  cmd_input_fields.cpp
   cmd_montecarlo.cpp
   cmd_probe.cpp
   cmd_record_frame.cpp

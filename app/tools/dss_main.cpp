@@ -34,6 +34,8 @@ constexpr Subcommand kSubcommands[] = {
      dss::tools::run_record_frame},
     {"hil", "firmware in the loop: the firmware (QEMU or --host) with emulated sensors, live fixes",
      dss::tools::run_hil},
+    {"input-fields", "print the fields of the configuration and log with their ranges (Markdown)",
+     dss::tools::run_input_fields},
 };
 
 void usage(std::FILE* out) {

@@ -13,5 +13,6 @@ int run_upload_calibration(int argc, char** argv);
 int run_probe(int argc, char** argv);
 int run_record_frame(int argc, char** argv);
 int run_hil(int argc, char** argv);
+int run_input_fields(int argc, char** argv);
 
 }  // namespace dss::tools

@@ -18,3 +18,9 @@ if(TARGET dss)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_limits.py $<TARGET_FILE:dss>)
   set_tests_properties(host.limits PROPERTIES LABELS unit TIMEOUT 300)
 endif()
+if(TARGET dss)
+  add_test(NAME host.input_fields_doc
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_fields_doc.py $<TARGET_FILE:dss>
+            ${PROJECT_SOURCE_DIR}/docs/host-inputs.md)
+  set_tests_properties(host.input_fields_doc PROPERTIES LABELS unit)
+endif()
