@@ -3,11 +3,16 @@
 // parameters the mask selects, writes one JSON object to stdout (calibration, sigma, metrics,
 // svd, ...) and the readable report to stderr or --report FILE.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "calib/calibrate.hpp"
 #include "calib/campaign_from_log.hpp"
@@ -54,6 +59,51 @@ bool parse_site(const std::string& text, calib::CalSite& site, std::string& erro
   return true;
 }
 
+// Parameters the fit found unobservable are held at their configured (start) value: the fit is
+// repeated without them, so they are not left wherever the optimiser wandered. Returns them.
+std::vector<std::string> hold_unobservable(const calib::Campaign& campaign,
+                                           const calib::CalibrationParams& start,
+                                           const calib::CalibrationOptions& options,
+                                           calib::CalibrationResult& result) {
+  if (result.unobservable.empty()) return {};
+  calib::CalibrationOptions held_options = options;
+  std::string list, error;
+  for (const std::string& name : result.unobservable) list += (list.empty() ? "" : ",") + name;
+  calib::ParamMask held{};
+  if (!calib::parse_param_list(list, held, error)) return {};
+  for (std::size_t i = 0; i < held.size(); ++i)
+    if (held[i]) held_options.fit[i] = false;
+  calib::CalibrationResult refit;
+  if (calib::count_fitted(held_options.fit) == 0 ||
+      !calib::calibrate(campaign, start, held_options, refit, error)) {
+    std::fprintf(stderr, "dss calibrate: could not refit with %s held: %s\n", list.c_str(),
+                 error.c_str());
+    return {};
+  }
+  std::fprintf(stderr, "dss calibrate: unobservable, held at the configured value: %s\n", list.c_str());
+  // The held parameters stay listed as unobservable, with the first fit's warnings on them.
+  const std::vector<std::string> names = result.unobservable;
+  std::vector<std::string> warnings = result.warnings;
+  for (std::string& w : refit.warnings) warnings.push_back(std::move(w));
+  result = std::move(refit);
+  for (const std::string& n : names)
+    if (std::find(result.unobservable.begin(), result.unobservable.end(), n) == result.unobservable.end())
+      result.unobservable.push_back(n);
+  result.warnings = std::move(warnings);
+  return names;
+}
+
+// Fitted parameters that end on the bound of their validity box: not determined by the data.
+std::vector<std::string> params_at_bound(const calib::CalibrationResult& r) {
+  std::vector<std::string> out;
+  for (std::size_t j = 0; j < calib::kNumParams; ++j) {
+    const double x = r.fitted.x[j];
+    if (r.fit[j] && (x <= calib::kValidityLow[j] || x >= calib::kValidityHigh[j]))
+      out.emplace_back(calib::kParamNames[j]);
+  }
+  return out;
+}
+
 }  // namespace
 
 int run_calibrate(int argc, char** argv) {
@@ -79,6 +129,15 @@ int run_calibrate(int argc, char** argv) {
       ->check(CLI::Range(2.0, 100.0));
   app.add_option("--max-iterations", options.max_iterations, "solver iterations per pass")
       ->check(CLI::Range(1, 100000));
+  bool allow_partial = false;
+  app.add_flag("--allow-partial", allow_partial,
+               "exit 0 even when a fitted parameter ends on its bound (\"usable\": false)");
+  app.footer(
+      "Parameters the data cannot observe are held at the configuration's value and listed in "
+      "\"held\". A parameter still on the bound of its validity box makes the result "
+      "\"usable\": false and the exit status 1 unless --allow-partial; dss upload-calibration "
+      "refuses such a result. Exit status: 0 usable result, 1 input rejected or no usable "
+      "result, 2 usage (docs/host-inputs.md).");
   app.get_formatter()->column_width(34);
   CLI11_PARSE(app, argc, argv);
 
@@ -152,6 +211,8 @@ int run_calibrate(int argc, char** argv) {
     std::fprintf(stderr, "dss calibrate: %s\n", error.c_str());
     return 1;
   }
+  const std::vector<std::string> held = hold_unobservable(campaign, start, options, result);
+  const std::vector<std::string> at_bound = params_at_bound(result);
   if (!dump_path.empty()) {
     OutputFile dump(dump_path);
     if (!dump.write(calib::campaign_to_json(campaign, start, options.fit, result.inlier).dump() + "\n") ||
@@ -171,8 +232,15 @@ int run_calibrate(int argc, char** argv) {
     }
     std::fprintf(stderr, "dss calibrate: report written to %s\n", report_path.c_str());
   }
-  std::printf("%s\n", calib::result_to_json(result).dump(2).c_str());
-  return finish_stdout("dss calibrate", kExitOk);
+  nlohmann::ordered_json out = calib::result_to_json(result);
+  out["held"] = held;
+  out["at_bound"] = at_bound;
+  out["usable"] = at_bound.empty();
+  std::printf("%s\n", out.dump(2).c_str());
+  if (!at_bound.empty())
+    std::fprintf(stderr, "dss calibrate: not usable: %zu parameters on their bounds%s\n",
+                 at_bound.size(), allow_partial ? " (--allow-partial: exit 0)" : "");
+  return finish_stdout("dss calibrate", at_bound.empty() || allow_partial ? kExitOk : kExitRejected);
 }
 
 }  // namespace dss::tools

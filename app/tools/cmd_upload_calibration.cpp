@@ -208,6 +208,13 @@ int run_upload_calibration(int argc, char** argv) {
     const nlohmann::json j = nlohmann::json::parse(body);
     if (!j.is_object()) throw std::runtime_error("not a JSON object");
     if (!j.contains("calibration")) body = nlohmann::json{{"calibration", j}}.dump();
+    if (const auto u = j.find("usable"); u != j.end() && *u == false) {
+      std::fprintf(stderr,
+                   "dss upload-calibration: %s: dss calibrate marked this result unusable "
+                   "(parameters at their bounds: %s); not sent\n",
+                   file.c_str(), j.value("at_bound", nlohmann::json::array()).dump().c_str());
+      return kExitRejected;
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dss upload-calibration: %s: %s\n", file.c_str(), e.what());
     return 1;

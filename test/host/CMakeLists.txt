@@ -24,3 +24,8 @@ if(TARGET dss)
             ${PROJECT_SOURCE_DIR}/docs/host-inputs.md)
   set_tests_properties(host.input_fields_doc PROPERTIES LABELS unit)
 endif()
+if(TARGET dss)
+  add_test(NAME host.calibration_trust
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_calibration_trust.py $<TARGET_FILE:dss>)
+  set_tests_properties(host.calibration_trust PROPERTIES LABELS unit TIMEOUT 300)
+endif()
