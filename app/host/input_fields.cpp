@@ -222,16 +222,26 @@ bool FieldReader::fail(const std::string& full_path, const std::string& what) {
 }
 
 bool FieldReader::known_keys(const json& obj, const std::string& path) {
+  std::vector<std::string> ignored;  // top level: one warning for all of them
   for (const auto& item : obj.items()) {
     const std::string full = join(path, item.key());
     if (find_input_field(file_, full)) continue;
     const std::string near = nearest_key(file_, path, item.key());
     const std::string hint = near.empty() ? "" : " (did you mean \"" + near + "\"?)";
     if (path.empty()) {
-      warnings_.push_back("unknown top-level key \"" + printable(item.key()) + "\" ignored" + hint);
+      std::string quoted = printable(item.key());
+      quoted.insert(0, 1, '"');
+      quoted.append(1, '"').append(hint);
+      ignored.push_back(std::move(quoted));
       continue;
     }
     return fail(full, "unknown key \"" + item.key() + "\" in " + path + hint);
+  }
+  if (ignored.size() == 1) warnings_.push_back("unknown top-level key " + ignored[0] + " ignored");
+  if (ignored.size() > 1) {
+    std::string list;
+    for (const std::string& k : ignored) list.append(list.empty() ? "" : ", ").append(k);
+    warnings_.push_back("unknown top-level keys ignored: " + list);
   }
   return true;
 }
