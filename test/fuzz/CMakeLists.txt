@@ -22,6 +22,10 @@ if(DSS_FUZZ)
   dss_add_fuzz_target(st16_driver dss_drivers dss_hal_fake)
   dss_add_fuzz_target(d801_driver dss_drivers dss_hal_fake)
   dss_add_fuzz_target(frame_commands dss_protocol)
+  # clang also flags what g++ accepts in the protocol and host readers (float fix-message fields
+  # widened to double, a constant unused): warnings there, not errors, in this clang-only build.
+  target_compile_options(dss_protocol PRIVATE -Wno-error=double-promotion -Wno-error=unused-const-variable)
+  target_compile_options(dss_host PRIVATE -Wno-error=double-promotion -Wno-error=unused-const-variable)
   dss_add_fuzz_target(host_inputs dss_host)
 else()
   add_executable(fuzz_frame_commands fuzz_frame_commands.cpp fuzz_replay_main.cpp)
