@@ -22,6 +22,7 @@
 #include "sim/scene_simulator.hpp"
 #include "tools/output_file.hpp"
 #include "tools/progress_bar.hpp"
+#include "tools/shared_options.hpp"
 #include "tools/subcommands.hpp"
 #include "tools/work_budget.hpp"
 
@@ -69,18 +70,17 @@ int run_simulate(int argc, char** argv) {
   CLI::App app{"Simulate an observation log (DESIGN.md §4) and its truth file for a site, time "
                "span, frame rate and orientation plan."};
   app.name("dss simulate");
-  std::string log_path, truth_path, config_path, start = "2021-06-01T04:00:00Z", plan_name = "random";
-  double lat_deg = 43.7735, lon_deg = -79.5019, h_m = 200.0;
+  std::string log_path, truth_path, config_path, plan_name = "random", body;
   double duration_s = 60.0, rate_hz = 2.0;
   int orientations = 10, max_stars = 10;
   double tilt_sigma_deg = 2.0, tilt_deg = 0.0, jitter_deg = 0.0, mag_limit = 9.0;
   std::vector<double> headings_deg{0.0, 90.0, 180.0, 270.0};
-  std::optional<double> sigma_star_arcsec, sigma_incl_arcsec, pressure_hpa;
+  std::optional<double> pressure_hpa;
   double air_temp_c = 10.0, rh = 0.0, wavelength_um = 0.55;
   std::string refraction_model = "refco";
   double temp_c = 20.0, temp_drift_c_per_h = 0.0;
   bool random_cal = false, ids_only = false;
-  std::uint64_t seed = 1;
+  std::uint64_t seed = defaults::kSeed;
   sim::PinholeCamera camera;
   double pixel_um = camera.pixel_pitch_m * 1e6, focal_mm = camera.focal_length_m * 1e3;
 
@@ -88,11 +88,12 @@ int run_simulate(int argc, char** argv) {
   app.add_option("--truth", truth_path, "truth file to write (JSON)")->required();
   app.add_option("--config", config_path,
                  "configuration (DESIGN.md §4) the simulated sextant is to be correct for: its "
-                 "c_sa, calibration, eop, atmosphere and noise are used");
-  app.add_option("--lat-deg", lat_deg, "site geodetic latitude")->check(CLI::Range(-89.9, 89.9));
-  app.add_option("--lon-deg", lon_deg, "site east longitude")->check(CLI::Range(-180.0, 180.0));
-  app.add_option("--h-m", h_m, "site height above the ellipsoid")->check(CLI::Range(-500.0, 1e5));
-  app.add_option("--start", start, "UTC time stamp of the first frame (ISO 8601, Z)");
+                 "c_sa, calibration, eop, atmosphere and noise are used (its noise unless "
+                 "--sigma-star-arcsec / --sigma-incl-arcsec are given)");
+  SiteOptions site_options(app, SiteHeight::kOptional, SiteNeed::kDefaulted);
+  add_body_option(app, body);
+  Epoch epoch;
+  add_epoch_option(app, epoch, "--start");
   app.add_option("--duration-s", duration_s, "time span of the log")->check(CLI::Range(0.0, 1e7));
   app.add_option("--rate-hz", rate_hz, "frame rate")->check(CLI::Range(1e-4, 1000.0));
   app.add_option("--plan", plan_name,
@@ -116,12 +117,8 @@ int run_simulate(int argc, char** argv) {
   app.add_option("--height-px", camera.height_px, "detector height")->check(CLI::Range(16, 100000));
   app.add_option("--pixel-um", pixel_um, "pixel pitch")->check(CLI::Range(0.1, 100.0));
   app.add_option("--focal-mm", focal_mm, "focal length")->check(CLI::Range(1.0, 10000.0));
-  app.add_option("--sigma-star-arcsec", sigma_star_arcsec,
-                 "star direction noise per axis (default: config, else 7.2)")
-      ->check(CLI::Range(0.0, 3600.0));
-  app.add_option("--sigma-incl-arcsec", sigma_incl_arcsec,
-                 "inclinometer noise per axis on the raw angles (default: config, else 3.6)")
-      ->check(CLI::Range(0.0, 3600.0));
+  Noise noise;
+  add_noise_options(app, noise);
   app.add_option("--pressure-hpa", pressure_hpa,
                  "air pressure for refraction, 0 = none (default: config, else 0)")
       ->check(CLI::Range(0.0, 1200.0));
@@ -140,7 +137,7 @@ int run_simulate(int argc, char** argv) {
                "draw the calibration errors (seeded) instead of taking the config's");
   app.add_flag("--ids-only", ids_only,
                "write only star ids (the solver then looks stars up in the built-in catalog)");
-  app.add_option("--seed", seed, "random seed");
+  add_seed_option(app, seed);
   bool force = false;
   app.add_flag("--force", force, "run even when the estimated work (600 s) or log (1 GB) is above the limit");
   app.get_formatter()->column_width(32);
@@ -150,6 +147,13 @@ int run_simulate(int argc, char** argv) {
     std::fprintf(stderr, "dss simulate: %s\n", overlap.c_str());
     return kExitUsage;
   }
+  std::string error;
+  if (!site_options.resolve(error)) {
+    std::fprintf(stderr, "dss simulate: %s\n", error.c_str());
+    return kExitUsage;
+  }
+  const double lat_deg = site_options.site.lat_deg, lon_deg = site_options.site.lon_deg;
+  const double h_m = site_options.site.h_m;
 
   host::Config cfg;
   if (!config_path.empty()) {
@@ -159,12 +163,7 @@ int run_simulate(int argc, char** argv) {
       return kExitRejected;
     }
   }
-  astro::UtcTime t0;
-  std::string why;
-  if (!host::parse_iso8601_utc(start, t0, astro::LeapSecondTable::builtin(), &why)) {
-    std::fprintf(stderr, "dss simulate: --start '%s' %s\n", start.c_str(), why.c_str());
-    return kExitUsage;
-  }
+  const astro::UtcTime t0 = epoch.utc;
   astro::UtcTime t_end = t0;
   t_end.t_utc_us += std::llround(duration_s * 1e6);
   for (const astro::UtcTime& t : {t0, t_end}) {
@@ -194,10 +193,11 @@ int run_simulate(int argc, char** argv) {
   scene.camera = camera;
   scene.mag_limit = mag_limit;
   scene.max_stars = max_stars;
-  scene.sigma_star_rad =
-      sigma_star_arcsec ? *sigma_star_arcsec * kRadPerArcsec : cfg.noise.sigma_star_rad;
-  scene.sigma_incl_rad =
-      sigma_incl_arcsec ? *sigma_incl_arcsec * kRadPerArcsec : cfg.noise.sigma_incl_rad;
+  // The configuration's noise unless given here (without --config it is the default noise).
+  scene.sigma_star_rad = noise.star->count() > 0 ? noise.sigma_star_arcsec * kRadPerArcsec
+                                                 : cfg.noise.sigma_star_rad;
+  scene.sigma_incl_rad = noise.incl->count() > 0 ? noise.sigma_incl_arcsec * kRadPerArcsec
+                                                 : cfg.noise.sigma_incl_rad;
   scene.atmosphere = cfg.atmosphere;
   if (pressure_hpa) {
     scene.atmosphere.pressure_hpa = *pressure_hpa;
