@@ -19,12 +19,14 @@ add_executable(dss
   cmd_decode.cpp
   cmd_demo.cpp
   cmd_hil.cpp
+  cmd_input_fields.cpp
   cmd_montecarlo.cpp
   cmd_probe.cpp
   cmd_record_frame.cpp
   cmd_simulate.cpp
   cmd_solve.cpp
   cmd_upload_calibration.cpp
+  output_file.cpp
   port_spec.cpp)
 target_include_directories(dss PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(dss PRIVATE dss_tools_live dss_tools_options dss_host dss_calib dss_host_catalog dss_host_sim dss_astro_iau2000a dss_sim

@@ -21,6 +21,7 @@
 #include "tools/fix_plot.hpp"
 #include "tools/fix_truth.hpp"
 #include "tools/live_output.hpp"
+#include "tools/output_file.hpp"
 #include "tools/stream_reader.hpp"
 #include "tools/subcommands.hpp"
 
@@ -131,9 +132,11 @@ int run_decode(int argc, char** argv) {
                c.unterminated, c.implausible_fixes, c.unknown_ids);
   if (std::string why; plot.wanted() && !plot.write(truth, summary.text(), why)) {
     std::fprintf(stderr, "dss decode: %s\n", why.c_str());
-    return 1;
+    return kExitRejected;
   }
-  return strict && (decoder.bad_frames() > 0 || c.implausible_fixes > 0) ? 1 : 0;
+  return finish_stdout("dss decode",
+                       strict && (decoder.bad_frames() > 0 || c.implausible_fixes > 0) ? kExitRejected
+                                                                                       : kExitOk);
 }
 
 }  // namespace dss::tools

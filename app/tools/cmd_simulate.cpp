@@ -20,9 +20,11 @@
 #include "sim/orientation_plan.hpp"
 #include "sim/random.hpp"
 #include "sim/scene_simulator.hpp"
+#include "tools/output_file.hpp"
 #include "tools/progress_bar.hpp"
 #include "tools/shared_options.hpp"
 #include "tools/subcommands.hpp"
+#include "tools/work_budget.hpp"
 
 namespace dss::tools {
 
@@ -51,25 +53,15 @@ sim::SextantCalibration random_calibration(std::uint64_t seed) {
   return c;
 }
 
-// Writes `text` to `path` through a temporary file, so a failed run leaves no partial output.
-bool write_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out || !(out << text) || !out.flush()) {
-      std::fprintf(stderr, "dss simulate: cannot write %s\n", path.c_str());
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      return false;
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::fprintf(stderr, "dss simulate: cannot write %s: %s\n", path.c_str(), ec.message().c_str());
-    return false;
-  }
-  return true;
+// Both outputs through temporaries: neither is replaced unless both were written whole.
+bool write_outputs(const std::string& log_path, const std::string& log,
+                   const std::string& truth_path, const std::string& truth) {
+  OutputFile log_file(log_path), truth_file(truth_path);
+  if (log_file.write(log) && truth_file.write(truth) && log_file.commit() && truth_file.commit())
+    return true;
+  std::fprintf(stderr, "dss simulate: %s\n",
+               (!log_file.ok() ? log_file.error() : truth_file.error()).c_str());
+  return false;
 }
 
 }  // namespace
@@ -146,12 +138,19 @@ int run_simulate(int argc, char** argv) {
   app.add_flag("--ids-only", ids_only,
                "write only star ids (the solver then looks stars up in the built-in catalog)");
   add_seed_option(app, seed);
+  bool force = false;
+  app.add_flag("--force", force, "run even when the estimated work (600 s) or log (1 GB) is above the limit");
   app.get_formatter()->column_width(32);
   CLI11_PARSE(app, argc, argv);
+  if (const std::string overlap = output_overlap_error({config_path}, {log_path, truth_path});
+      !overlap.empty()) {
+    std::fprintf(stderr, "dss simulate: %s\n", overlap.c_str());
+    return kExitUsage;
+  }
   std::string error;
   if (!site_options.resolve(error)) {
     std::fprintf(stderr, "dss simulate: %s\n", error.c_str());
-    return 2;
+    return kExitUsage;
   }
   const double lat_deg = site_options.site.lat_deg, lon_deg = site_options.site.lon_deg;
   const double h_m = site_options.site.h_m;
@@ -161,10 +160,20 @@ int run_simulate(int argc, char** argv) {
     const host::ConfigParseResult r = host::load_config_file(config_path, cfg);
     if (!r.ok) {
       std::fprintf(stderr, "dss simulate: %s\n", r.error.c_str());
-      return 2;
+      return kExitRejected;
     }
   }
   const astro::UtcTime t0 = epoch.utc;
+  astro::UtcTime t_end = t0;
+  t_end.t_utc_us += std::llround(duration_s * 1e6);
+  for (const astro::UtcTime& t : {t0, t_end}) {
+    // A log that dss solve would refuse is not written.
+    if (const std::string e = host::time_span_error(t, astro::LeapSecondTable::builtin()); !e.empty()) {
+      std::fprintf(stderr, "dss simulate: the log's time %s %s\n", host::format_iso8601_utc(t).c_str(),
+                   e.c_str());
+      return kExitUsage;
+    }
+  }
   if (plan_name == "headings" && (headings_deg.empty() || headings_deg.size() > 10000)) {
     std::fprintf(stderr, "dss simulate: --headings-deg needs 1 to 10000 values\n");
     return 2;
@@ -230,6 +239,11 @@ int run_simulate(int argc, char** argv) {
     return 2;
   }
 
+  // Measured: 5000 frames of 10 stars in 0.7 s (0.2 ms a frame, rounded up) and 250 + 230
+  // bytes a star per frame of log, all held in memory until it is written.
+  const auto frames = static_cast<double>(n_frames);
+  const WorkEstimate work{frames, "frames", frames * 0.2e-3, frames * (250.0 + 230.0 * max_stars)};
+  if (!work_allowed("dss simulate", work, force)) return kExitUsage;
   const sim::StarListSky sky = sim::make_catalog_sky(mag_limit);
   const sim::SceneSimulator simulator(scene, sky);
   sim::Xoshiro256pp rng(seed);
@@ -260,9 +274,7 @@ int run_simulate(int argc, char** argv) {
     return 1;
   }
   const ordered_json truth = host::truth_json(lat_deg, lon_deg, h_m, scene.calibration);
-  if (!write_atomically(log_path, log) || !write_atomically(truth_path, truth.dump(2) + "\n")) {
-    return 1;
-  }
+  if (!write_outputs(log_path, log, truth_path, truth.dump(2) + "\n")) return kExitRejected;
   std::fprintf(stderr,
                "dss simulate: %ld frames (%zu orientations, plan %s) written to %s, truth to %s%s\n",
                written, plan.size(), plan_name.c_str(), log_path.c_str(), truth_path.c_str(),

@@ -15,6 +15,7 @@
 #include "host/leap_seconds_file.hpp"
 #include "host/observation_log.hpp"
 #include "host/solve_pipeline.hpp"
+#include "tools/output_file.hpp"
 #include "tools/shared_options.hpp"
 #include "tools/subcommands.hpp"
 
@@ -27,6 +28,7 @@ struct Counts {
 };
 
 void emit(const host::FixRecord& fix, Counts& counts) {
+  if (std::ferror(stdout)) return;  // a failed write is reported once, at the end
   std::printf("%s\n", host::to_json_line(fix).c_str());
   if (fix.valid) {
     ++counts.fixes_valid;
@@ -71,7 +73,7 @@ int run_solve(int argc, char** argv) {
   app.name("dss solve");
   std::string config_path, log_path, nutation = "2000b", leap_seconds_path, body;
   int batch = 1;
-  bool per_orientation = false, unit_norm = false, no_diurnal = false;
+  bool per_orientation = false, unit_norm = false, no_diurnal = false, strict = false;
   double fast_path_max_s = 60.0, height_m = defaults::kSiteHeightM, identify_tolerance_arcsec = 120.0;
   app.add_option("--config", config_path,
                  "configuration JSON (DESIGN.md §4); every field optional, omitted = defaults");
@@ -102,6 +104,11 @@ int run_solve(int argc, char** argv) {
   app.add_option("--leap-seconds", leap_seconds_path,
                  "leap-second table in the IERS leap-seconds.list format (e.g. tzdata's "
                  "/usr/share/zoneinfo/leap-seconds.list); default: the built-in table");
+  app.add_flag("--strict", strict, "stop at the first malformed line (exit status 1)");
+  app.footer(
+      "Exit status: 0 when every line gave a valid fix; 1 when any line was malformed or "
+      "gave no valid fix (all lines malformed included), an input could not be read or stdout "
+      "not written; 2 for a wrong command line (docs/host-inputs.md).");
   app.get_formatter()->column_width(30);
   CLI11_PARSE(app, argc, argv);
 
@@ -110,7 +117,7 @@ int run_solve(int argc, char** argv) {
     const host::ConfigParseResult r = host::load_config_file(config_path, config);
     if (!r.ok) {
       std::fprintf(stderr, "dss solve: %s\n", r.error.c_str());
-      return 2;
+      return kExitRejected;
     }
   }
   astro::LeapSecondTable leap_table = astro::LeapSecondTable::builtin();
@@ -118,16 +125,16 @@ int run_solve(int argc, char** argv) {
     std::string error;
     if (!host::load_leap_seconds_file(leap_seconds_path, leap_table, error)) {
       std::fprintf(stderr, "dss solve: %s\n", error.c_str());
-      return 2;
+      return kExitRejected;
     }
   }
   std::ifstream file;
   std::istream* in = &std::cin;
   if (log_path != "-") {
-    file.open(log_path);
-    if (!file) {
-      std::fprintf(stderr, "dss solve: cannot open log %s\n", log_path.c_str());
-      return 2;
+    std::string error;
+    if (!open_input_file(log_path, file, error)) {
+      std::fprintf(stderr, "dss solve: log: %s\n", error.c_str());
+      return kExitRejected;
     }
     in = &file;
   }
@@ -149,13 +156,20 @@ int run_solve(int argc, char** argv) {
   std::vector<const host::ObservationFrame*> group;
   std::map<std::int32_t, std::vector<const host::ObservationFrame*>> by_orientation;
   std::vector<std::int32_t> orientation_order;
-  int frames_read = 0, frames_without_temp = 0;
+  int frames_read = 0, frames_without_temp = 0, warnings = 0;
+  constexpr int kMaxWarnings = 5;
   while (reader.next(line)) {
     if (!line.frame) {
       emit_malformed(line, counts);
+      if (strict) {
+        std::fprintf(stderr, "dss solve: --strict: stopped at line %d\n", reader.lines_read());
+        return finish_stdout("dss solve", kExitRejected);
+      }
       continue;
     }
     ++frames_read;
+    for (const std::string& w : line.warnings)
+      if (++warnings <= kMaxWarnings) std::fprintf(stderr, "dss solve: %s\n", w.c_str());
     if (line.frame->incl && !line.frame->incl->temp_c && ++frames_without_temp <= 5)
       std::fprintf(stderr, "dss solve: line %d: no incl.temp_c: taken at T_cal_c = %g deg C\n",
                    line.frame->line, config.incl.t_cal_c);
@@ -218,7 +232,10 @@ int run_solve(int argc, char** argv) {
                cc.by_id, cc.id_unknown, by(IdentifyStatus::kMatched),
                by(IdentifyStatus::kAmbiguous), by(IdentifyStatus::kNoMatch),
                by(IdentifyStatus::kMagnitudeMismatch), cc.no_attitude);
-  return 0;
+  if (frames_read == 0 && reader.malformed() == 0)
+    std::fprintf(stderr, "dss solve: the log has no frames\n");
+  const bool all_good = counts.fixes_invalid == 0 && counts.fixes_valid > 0;
+  return finish_stdout("dss solve", all_good ? kExitOk : kExitRejected);
 }
 
 }  // namespace dss::tools
