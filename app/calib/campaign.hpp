@@ -14,7 +14,7 @@
 
 namespace dss::calib {
 
-// Sidereal day of eq. 54 (DESIGN.md §3) and the Earth's rotation rate about the CIP.
+// Sidereal day of eq. 54 (docs/conventions.md) and the Earth's rotation rate about the CIP.
 inline constexpr double kSiderealDayS = 86164.0905;
 inline constexpr double kEarthRateRadPerS = kTwoPi / kSiderealDayS;
 

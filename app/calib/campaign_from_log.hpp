@@ -1,5 +1,5 @@
 #pragma once
-// An observation log (DESIGN.md §4) and a configuration turned into a calibration campaign at
+// An observation log (docs/file-formats.md) and a configuration turned into a calibration campaign at
 // a known site: each frame's stars get their apparent places in F_F at the stamped time (the
 // full reduction, advanced on the CIP fast path for frames near the reduction's epoch) with the
 // site's refraction added, so that they compare directly with the tracker's apparent vectors;

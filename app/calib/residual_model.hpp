@@ -2,7 +2,7 @@
 // The calibration residual, templated on the scalar so that Ceres can differentiate it
 // automatically (T = double or ceres::Jet):
 //   e_i = s~_S,i^T C_SA g~_A(theta~, T; r_x, r_y, S, K_S, K_Z) - s_F,i(t + dt)^T g_F(phi - dphi, lambda)
-// The inclinometer chain follows DESIGN.md §3 step by step (eq. 56 -> 7 -> 53 -> 6) exactly as
+// The inclinometer chain follows docs/conventions.md step by step (eq. 56 -> 7 -> 53 -> 6) exactly as
 // dss::gravity_a_from_reading does for doubles; the tests hold the two equal to 1e-15, and every
 // double-only path (fixes, metrics) calls the core itself. s_F(t + dt) turns s_F(t) about the
 // CIP by the Earth's rotation over dt (eq. 54, turned about the CIP rather than ITRS z).

@@ -1,6 +1,6 @@
 #pragma once
 // The calibration's output as JSON: `calibration` is exactly the configuration object of
-// DESIGN.md §4 (paste it into a configuration), `sigma` the same structure holding 1-sigma
+// docs/file-formats.md (paste it into a configuration), `sigma` the same structure holding 1-sigma
 // uncertainties (0 for parameters not fitted), `metrics` before/after (eq. 58-60), `svd` the
 // observability analysis (eq. 61-62), plus the fit's bookkeeping and warnings.
 #include <nlohmann/json.hpp>

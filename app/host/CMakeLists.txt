@@ -1,4 +1,4 @@
-# Host-side I/O shared by the tools: the file formats of DESIGN.md §4. Heap and exceptions allowed.
+# Host-side I/O shared by the tools: the file formats of docs/file-formats.md. Heap and exceptions allowed.
 find_package(nlohmann_json 3 REQUIRED)
 add_library(dss_host STATIC
   calibration_settings.cpp

@@ -1,5 +1,5 @@
 #pragma once
-// The configuration file of DESIGN.md §4: one JSON object, every field optional with the
+// The configuration file of docs/file-formats.md: one JSON object, every field optional with the
 // defaults shown there. The parser works on text (no I/O); load_config_file reads a file.
 #include <cstdint>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// One fix as the host tools write it (DESIGN.md §4, "Fix output"): JSON Lines, one object a line.
+// One fix as the host tools write it (docs/file-formats.md, "Fix output"): JSON Lines, one object a line.
 #include <optional>
 #include <string>
 

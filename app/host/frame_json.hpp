@@ -1,6 +1,6 @@
 #pragma once
 // Host side of the frame protocol: a byte stream of frames (app/protocol/PROTOCOL.md) to JSON
-// lines. FIX becomes the fix line of DESIGN.md §4 with "type": "fix"; STATUS a "type": "status"
+// lines. FIX becomes the fix line of docs/file-formats.md with "type": "fix"; STATUS a "type": "status"
 // line; ACK, NAK and SETTINGS "ack", "nak" and "settings" lines. Bad frames and unknown ids are
 // counted, and each is reported through the error callback with its byte offset: "bad frame: …",
 // "bad FIX payload", "implausible FIX: …", "stream ended inside a frame …".

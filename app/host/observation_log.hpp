@@ -1,5 +1,5 @@
 #pragma once
-// The observation log of DESIGN.md §4: JSON Lines, one star-tracker frame per line. The
+// The observation log of docs/file-formats.md: JSON Lines, one star-tracker frame per line. The
 // line parser works on text; ObservationLogReader reads a stream and counts what it drops.
 #include <cstdint>
 #include <istream>

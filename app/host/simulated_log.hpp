@@ -1,6 +1,6 @@
 #pragma once
 // `dss simulate`'s outputs in the project's file formats: a simulated frame as one observation
-// log line (DESIGN.md §4, exactly its field names) and the truth file
+// log line (docs/file-formats.md, exactly its field names) and the truth file
 // {"lat_deg", "lon_deg", "h_m", "calibration"} (calibration with the configuration's field names).
 #include <nlohmann/json.hpp>
 

@@ -1,4 +1,4 @@
-# The frame protocol (DESIGN.md §5, PROTOCOL.md): COBS, CRC-32C, frames, messages, commands and
+# The frame protocol (app/protocol/PROTOCOL.md): COBS, CRC-32C, frames, messages, commands and
 # the settings record. Firmware path: no heap, no exceptions, builds for the Cortex-M7 too.
 add_library(dss_protocol STATIC
   cobs.cpp

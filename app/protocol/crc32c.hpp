@@ -1,5 +1,5 @@
 #pragma once
-// CRC-32C (Castagnoli) of DESIGN.md §5, check("123456789") = 0xE3069283: the frame protocol uses
+// CRC-32C (Castagnoli) of app/protocol/PROTOCOL.md, check("123456789") = 0xE3069283: the frame protocol uses
 // the one implementation of the project (hal/crc32c.hpp, shared with the block storage), here in
 // pointer + length form.
 #include <cstddef>

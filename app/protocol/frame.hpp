@@ -1,5 +1,5 @@
 #pragma once
-// The frame layer of DESIGN.md §5: a decoded frame is
+// The frame layer of app/protocol/PROTOCOL.md: a decoded frame is
 //   [0] version = 1 | [1] message id | [2..3] sequence (u16 LE) | payload | CRC-32C (u32 LE)
 // with the CRC over every byte before it; on the wire it is COBS-encoded and ended by 0x00.
 // FrameEncoder builds wire frames into a caller's buffer; FrameReceiver takes wire bytes one

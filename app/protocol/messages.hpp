@@ -1,6 +1,6 @@
 #pragma once
 // Messages of the frame protocol (layouts in PROTOCOL.md beside this file). 0x01 FIX is fixed by
-// DESIGN.md §5; the rest are the project's. Every encoder writes into a caller's buffer and
+// app/protocol/PROTOCOL.md; the rest are the project's. Every encoder writes into a caller's buffer and
 // returns the payload size (0 if it does not fit); every decoder checks the exact length and
 // leaves its output untouched on failure.
 #include <cstddef>
@@ -30,7 +30,7 @@ inline constexpr std::uint8_t kCmdSetNmea = 0x1A;
 inline constexpr std::uint8_t kCmdGetSettings = 0x1E;
 inline constexpr std::uint8_t kCmdResetSettings = 0x1F;
 
-// FIX flags (DESIGN.md §5).
+// FIX flags (app/protocol/PROTOCOL.md).
 inline constexpr std::uint16_t kFixValid = 1u << 0;
 inline constexpr std::uint16_t kFixOutliersRejected = 1u << 1;  // stars excluded (integrity)
 inline constexpr std::uint16_t kFixDefaultCalibration = 1u << 2;

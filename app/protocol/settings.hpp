@@ -11,7 +11,7 @@
 
 namespace dss::protocol {
 
-// DESIGN.md §4 "calibration": Table 1's 14 parameters and the reference temperature.
+// docs/file-formats.md "calibration": Table 1's 14 parameters and the reference temperature.
 struct CalibrationSettings {
   double r_x_rad[3] = {0, 0, 0};
   double r_y_rad[3] = {0, 0, 0};

@@ -1,5 +1,5 @@
 // `dss decode [FILE|-]`: the firmware's fix link (a byte stream of COBS frames) to JSON lines:
-// fix lines of DESIGN.md §4 with "type": "fix", status lines with "type": "status" (and ack,
+// fix lines of docs/file-formats.md with "type": "fix", status lines with "type": "status" (and ack,
 // nak, settings lines). Bad frames are reported on stderr with their byte offset and counted in
 // a summary; ids this decoder does not know are skipped. On a terminal the live table instead
 // (live_output.hpp); -f follows a growing file, a FIFO or a port until interrupted. `--nmea`

@@ -1,4 +1,4 @@
-// `dss simulate`: an observation log (DESIGN.md §4, JSON Lines) and its truth file for a site,
+// `dss simulate`: an observation log (docs/file-formats.md, JSON Lines) and its truth file for a site,
 // a time span, a frame rate and an orientation plan, from the built-in catalog through the
 // tracker's pinhole camera, with the sensors' noise, optional refraction, calibration errors
 // and inclinometer temperature drift. The calibration (from --config, or drawn with
@@ -67,7 +67,7 @@ bool write_outputs(const std::string& log_path, const std::string& log,
 }  // namespace
 
 int run_simulate(int argc, char** argv) {
-  CLI::App app{"Simulate an observation log (DESIGN.md §4) and its truth file for a site, time "
+  CLI::App app{"Simulate an observation log (docs/file-formats.md) and its truth file for a site, time "
                "span, frame rate and orientation plan."};
   app.name("dss simulate");
   std::string log_path, truth_path, config_path, plan_name = "random", body;
@@ -87,7 +87,7 @@ int run_simulate(int argc, char** argv) {
   app.add_option("--log", log_path, "observation log to write (JSON Lines)")->required();
   app.add_option("--truth", truth_path, "truth file to write (JSON)")->required();
   app.add_option("--config", config_path,
-                 "configuration (DESIGN.md §4) the simulated sextant is to be correct for: its "
+                 "configuration (docs/file-formats.md) the simulated sextant is to be correct for: its "
                  "c_sa, calibration, eop, atmosphere and noise are used (its noise unless "
                  "--sigma-star-arcsec / --sigma-incl-arcsec are given)");
   SiteOptions site_options(app, SiteHeight::kOptional, SiteNeed::kDefaulted);

@@ -1,4 +1,4 @@
-// `dss solve`: observation log + configuration -> one fix per line (DESIGN.md §4) on stdout.
+// `dss solve`: observation log + configuration -> one fix per line (docs/file-formats.md) on stdout.
 // Single frames by default; --batch N pools N consecutive frames; --per-orientation pools every
 // frame of one `orientation`. Malformed lines give a message on stderr with the line number and
 // a "valid": false fix; the run goes on. A summary goes to stderr.
@@ -68,7 +68,7 @@ void solve_group(const std::vector<const host::ObservationFrame*>& group, host::
 
 int run_solve(int argc, char** argv) {
   CLI::App app{
-      "Solve an observation log (JSON Lines, DESIGN.md §4) for position; one fix line per solve "
+      "Solve an observation log (JSON Lines, docs/file-formats.md) for position; one fix line per solve "
       "on stdout, messages and a summary on stderr."};
   app.name("dss solve");
   std::string config_path, log_path, nutation = "2000b", leap_seconds_path, body;
@@ -76,7 +76,7 @@ int run_solve(int argc, char** argv) {
   bool per_orientation = false, unit_norm = false, no_diurnal = false, strict = false;
   double fast_path_max_s = 60.0, height_m = defaults::kSiteHeightM, identify_tolerance_arcsec = 120.0;
   app.add_option("--config", config_path,
-                 "configuration JSON (DESIGN.md §4); every field optional, omitted = defaults");
+                 "configuration JSON (docs/file-formats.md); every field optional, omitted = defaults");
   app.add_option("--log", log_path, "observation log, JSON Lines ('-' = stdin)")->required();
   auto* batch_opt = app.add_option("--batch", batch, "pool N consecutive frames into one solve")
                         ->check(CLI::Range(1, 1000000));

@@ -1,5 +1,5 @@
 // `dss upload-calibration`: sends a calibration (the output of `dss calibrate`, a configuration,
-// or a bare DESIGN.md §4 calibration object) to the running firmware as SET_CALIBRATION over its
+// or a bare docs/file-formats.md calibration object) to the running firmware as SET_CALIBRATION over its
 // command link, waits for the ACK or NAK, and reads the settings back (GET_SETTINGS) to show
 // what the firmware now uses. The values are checked against the firmware's ranges before
 // sending (--no-local-check sends them anyway, so that the firmware's own refusal can be seen).

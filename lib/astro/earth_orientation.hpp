@@ -6,7 +6,7 @@
 // passing nutation_iau2000a), plus the IERS offsets dX, dY; s from the IAU 2006 series;
 // s' = -47 uas T; polar motion xp, yp.
 //
-// The fast path (DESIGN.md §3, paper eq. 54 done right): hold Q and W, advance the Earth
+// The fast path (docs/conventions.md, paper eq. 54 done right): hold Q and W, advance the Earth
 // Rotation Angle. In F_F this is a rotation about the CIP axis W e_z, not about ITRS z.
 #include "astro/time_scales.hpp"
 #include "core/status.hpp"

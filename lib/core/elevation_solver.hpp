@@ -77,7 +77,7 @@ inline double elevation_residual(const StarBatch& batch, int i, const Vec3& g_f)
   return batch.gamma(i) - batch.star_f.row(i).dot(g_f.transpose());
 }
 
-// RMS of the residuals as angles, delta_eps_i = -e_i / cos(eps_i) (DESIGN.md §3), in radians.
+// RMS of the residuals as angles, delta_eps_i = -e_i / cos(eps_i) (docs/conventions.md), in radians.
 double rms_residual_rad(const StarBatch& batch, const Vec3& g_f);
 
 }  // namespace dss

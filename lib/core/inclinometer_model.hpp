@@ -1,5 +1,5 @@
 #pragma once
-// Inclinometer measurement model (DESIGN.md §3; paper eq. 5-11, 53, 56):
+// Inclinometer measurement model (docs/conventions.md; paper eq. 5-11, 53, 56):
 //   raw theta~ -> temperature correction theta^ (eq. 56) -> plane normals n(theta^) (eq. 7)
 //   -> sub-sensor misalignment n^ = C(r) n (eq. 53) -> g_A = n^x x n^y / |n^x x n^y| (eq. 6).
 // F_A has +z nominally up; a level unit reads theta_x = theta_y = 0 and g_A = [0, 0, -1].
@@ -54,7 +54,7 @@ struct TiltAngles {
 TiltAngles tilt_from_gravity_a(const Vec3& g_a);
 Mat3 c_al_from_tilt(const TiltAngles& t);
 
-// C_LN of DESIGN.md §3: R1(pi) = diag(1, -1, -1).
+// C_LN of docs/conventions.md: R1(pi) = diag(1, -1, -1).
 Mat3 c_ln_nominal();
 
 }  // namespace dss

@@ -1,6 +1,6 @@
 #pragma once
 // Passive elementary rotations (they map vector components from the old frame into the new),
-// the skew matrix and the rotation-vector map C(r) = exp(-[r]x) of DESIGN.md §3.
+// the skew matrix and the rotation-vector map C(r) = exp(-[r]x) of docs/conventions.md.
 #include <cmath>
 
 #include "core/types.hpp"

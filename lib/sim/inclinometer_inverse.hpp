@@ -1,6 +1,6 @@
 #pragma once
 // The inclinometer model run backwards, for simulators: the raw angles theta~ that the
-// firmware's correction chain (DESIGN.md §3: theta~ -> theta^ (eq. 56) -> n(theta^) (eq. 7) ->
+// firmware's correction chain (docs/conventions.md: theta~ -> theta^ (eq. 56) -> n(theta^) (eq. 7) ->
 // n^ = C(r) n (eq. 53) -> g_A (eq. 6)) turns back into a given true g_A at temperature T.
 // Newton's method on the two angles, started from the uncalibrated inverse (eq. 8).
 #include "core/inclinometer_model.hpp"

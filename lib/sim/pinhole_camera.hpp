@@ -1,5 +1,5 @@
 #pragma once
-// The star tracker as a pinhole camera (paper Table 6; DESIGN.md §1): a detector of
+// The star tracker as a pinhole camera (paper Table 6; docs/architecture.md): a detector of
 // width_px x height_px pixels of pixel_pitch_m behind a lens of focal_length_m, boresight +z_S,
 // detector x along x_S. The defaults are the ST-16RT's: 2592 x 1944 px, 2.2 um, 16 mm, which give
 // a 20.2 deg x 15.2 deg field (the paper's "15 deg").

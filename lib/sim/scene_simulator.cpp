@@ -39,7 +39,7 @@ Status SceneSimulator::frame(const astro::UtcTime& t_stamp, double elapsed_s,
       !std::isfinite(o.tilt.gamma_rad) || !std::isfinite(elapsed_s)) {
     return Status::kInvalidInput;
   }
-  // Every time-dependent quantity at the true time (DESIGN.md §3, eq. 54).
+  // Every time-dependent quantity at the true time (docs/conventions.md, eq. 54).
   astro::UtcTime t_true;
   if (astro::utc_plus_seconds(t_stamp, c.calibration.dt_s, t_true) != Status::kOk) {
     return Status::kInvalidInput;

@@ -1,5 +1,5 @@
 #pragma once
-// The forward model of the sextant for simulated observation logs (DESIGN.md §3-4): a site, a
+// The forward model of the sextant for simulated observation logs (docs/conventions.md, docs/file-formats.md): a site, a
 // UTC time, an orientation, the catalog through the pinhole camera, and what the two sensors
 // would report, with the calibration errors applied in the inverse direction (a correct
 // calibration in the firmware undoes them):
@@ -25,7 +25,7 @@
 
 namespace dss::sim {
 
-// Table 1's 14 parameters as DESIGN.md §3 defines them.
+// Table 1's 14 parameters as docs/conventions.md defines them.
 struct SextantCalibration {
   InclinometerCalibration incl;  // r_x (3), r_y (3), S (2), K_S (2), K_Z (2), T_cal
   double dt_s = 0.0;             // true observation time - stamped time

@@ -1,6 +1,6 @@
 #pragma once
-// A stationary sextant at a site for the firmware tests: attitude from heading and tilt (DESIGN.md
-// §3 frames), the real sky through hil::observe_real_sky, the inclinometer's angles from the true
+// A stationary sextant at a site for the firmware tests: attitude from heading and tilt (docs/conventions.md
+// frames), the real sky through hil::observe_real_sky, the inclinometer's angles from the true
 // gravity (eq. 8 inverse), and the frame the ST-16RT driver would deliver.
 #include <random>
 

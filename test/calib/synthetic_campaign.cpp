@@ -22,7 +22,7 @@ CalibrationParams typical_errors() {
 void raw_angles_for(const Vec3& g_a, const CalibrationParams& p, double temp_c, double& tx,
                     double& ty) {
   // n^x = C(r_x) n(theta^x) is normal to g_A: n(theta^x) . (C(r_x)^T g_A) = 0, on the branch of
-  // DESIGN.md §3 (theta_x = atan2(-g_y, -g_z)); likewise for y.
+  // docs/conventions.md (theta_x = atan2(-g_y, -g_z)); likewise for y.
   const Vec3 hx = rotation_from_vector(Vec3(p.x[kRx1], p.x[kRx2], p.x[kRx3])).transpose() * g_a;
   const Vec3 hy = rotation_from_vector(Vec3(p.x[kRy1], p.x[kRy2], p.x[kRy3])).transpose() * g_a;
   const double hat_x = std::atan2(-hx.y(), -hx.z());

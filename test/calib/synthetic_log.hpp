@@ -1,5 +1,5 @@
 #pragma once
-// A synthetic campaign written as an observation log (DESIGN.md §4) and a configuration, for
+// A synthetic campaign written as an observation log (docs/file-formats.md) and a configuration, for
 // end-to-end checks of `dss calibrate`: the campaign of synthetic_campaign.hpp (with its CIP set
 // to the astronomy's at the epoch) whose catalog directions are turned into ICRS places that the
 // astronomy's apparent place maps back onto them at each stamped time.

@@ -1,5 +1,5 @@
 // The templated residual model against the core's double-only model and the conventions of
-// DESIGN.md §3 (timing about the CIP, latitude bias sign), and the campaign generator's inverse.
+// docs/conventions.md (timing about the CIP, latitude bias sign), and the campaign generator's inverse.
 #include <gtest/gtest.h>
 
 #include <random>

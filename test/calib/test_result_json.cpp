@@ -1,4 +1,4 @@
-// The JSON output's contract: `calibration` exactly the DESIGN.md §4 object, `sigma` the same
+// The JSON output's contract: `calibration` exactly the docs/file-formats.md object, `sigma` the same
 // structure, the metrics' names, and an svd with one row per singular value, one column per name.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-"""The frame protocol of DESIGN.md §5 / app/protocol/PROTOCOL.md, written again in Python for the
+"""The frame protocol of app/protocol/PROTOCOL.md, written again in Python for the
 tests (an implementation independent of the C++ codec): COBS, CRC-32C, frames, a few messages."""
 import struct
 

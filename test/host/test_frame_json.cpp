@@ -151,7 +151,7 @@ TEST(FrameStreamDecoder, ImplausibleValidFixesAreShownInvalidAndCounted) {
 
 TEST(FrameStreamDecoder, TimeZeroIsPrintedAndAStreamCutInsideAFrameIsCounted) {
   FixMessage m = sample_fix();
-  m.t_utc_us = 0;  // DESIGN.md §5: µs since 1970-01-01T00:00:00Z, so 0 is that instant
+  m.t_utc_us = 0;  // app/protocol/PROTOCOL.md: µs since 1970-01-01T00:00:00Z, so 0 is that instant
   Bytes stream;
   std::uint8_t p[kMaxPayload];
   const std::size_t n = encode_fix(m, p, sizeof p);

@@ -3,6 +3,7 @@
 // integrity), with the 2000B nutation, the on-board catalog (stars the firmware table holds,
 // looked up by id on both sides) and the fast path pinned to the firmware's.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cstdio>
 #include <fstream>
@@ -84,7 +85,9 @@ std::vector<nlohmann::json> run_dss_solve(const std::vector<std::string>& lines,
   }
   const std::string cmd = std::string(DSS_BINARY) + " solve --nutation 2000b --fast-path-max-s 60 --log " +
                           log + " --batch " + std::to_string(batch) + " > " + out + " 2>/dev/null";
-  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  // Exit status 1 when a faulty frame gives no valid fix (docs/host-inputs.md); never worse.
+  const int status = std::system(cmd.c_str());
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) <= 1) << cmd;
   std::vector<nlohmann::json> fixes;
   std::ifstream in(out);
   for (std::string l; std::getline(in, l);) fixes.push_back(nlohmann::json::parse(l));

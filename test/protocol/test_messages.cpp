@@ -23,7 +23,7 @@ TEST(FixMessage, PayloadIsThe48BytesOfTheDesign) {
   m.flags = kFixValid | kFixMoving;
   std::uint8_t buf[64];
   ASSERT_EQ(encode_fix(m, buf, sizeof buf), kFixPayloadSize);
-  // Offsets of DESIGN.md §5, little-endian.
+  // Offsets of app/protocol/PROTOCOL.md, little-endian.
   std::int64_t t;
   std::memcpy(&t, buf + 0, 8);
   EXPECT_EQ(t, m.t_utc_us);

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# `dss simulate` end to end: the log has exactly DESIGN.md §4's fields, the truth file exactly
+# `dss simulate` end to end: the log has exactly docs/file-formats.md's fields, the truth file exactly
 # {"lat_deg", "lon_deg", "h_m", "calibration"}; `dss solve` configured with the truth's
 # calibration recovers the site from a noise-free log with calibration errors, refraction and
 # temperature drift (to < 1 m), and does not without it; --ids-only; bad arguments are refused
@@ -88,7 +88,7 @@ cfg = {"c_sa": [[1, 0, 0], [0, math.cos(a), math.sin(a)], [0, -math.sin(a), math
                        "dphi_rad": 3e-5, "S": [1.002, 0.999], "K_S": [1e-4, 0], "K_Z": [0, 2e-6],
                        "T_cal_c": 18},
        "atmosphere": {"pressure_hpa": 850, "temp_c": -5, "rh": 0.3, "wavelength_um": 0.6},
-       "noise": {"sigma_star_arcsec": 0, "sigma_incl_arcsec": 0}}
+       "noise": {"sigma_star_arcsec": 0.01, "sigma_incl_arcsec": 0.01}}  # the smallest the range allows
 json.dump(cfg, open(f"{work}/cfg2.json", "w"))
 PY
 "$dss" simulate --config "$work/cfg2.json" --log "$work/log2.jsonl" --truth "$work/truth2.json" \

@@ -2,7 +2,7 @@
 // Test-only generator of observation logs by a path independent of the project's forward
 // model: star places come from ERFA (eraAtoc13 for the field centre, eraAtco13 for every star,
 // refraction included), Earth orientation for q_si from eraC2t06a. The project supplies only
-// the frame conventions of DESIGN.md §3 (C_FN, the inclinometer angles).
+// the frame conventions of docs/conventions.md (C_FN, the inclinometer angles).
 #include <cstdint>
 #include <random>
 #include <string>

@@ -1,4 +1,4 @@
-// `dss solve` on a log and configuration written by hand from DESIGN.md §4 alone
+// `dss solve` on a log and configuration written by hand from docs/file-formats.md alone
 // (test/data/handwritten_*): every non-blank line gives one fix line, malformed ones an error
 // with their line number, and the run goes on.
 #include <gtest/gtest.h>
@@ -9,9 +9,10 @@ TEST(HandwrittenLog, EveryLineGivesOneFixAndErrorsNameTheirLine) {
   const std::string data = DSS_TEST_DATA;
   const auto run = dss::test::run_dss("solve --config " + data + "/handwritten_config.json --log " +
                                       data + "/handwritten_log.jsonl");
-  ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+  // Exit status 1: some lines were rejected and no fix is valid (docs/host-inputs.md).
+  ASSERT_EQ(run.exit_code, 1) << run.stderr_text;
   ASSERT_EQ(run.lines.size(), 7u) << run.stderr_text;
-  // Line 1 is DESIGN.md's own example: one star cannot make a fix.
+  // Line 1 is docs/file-formats.md's own example: one star cannot make a fix.
   EXPECT_FALSE(run.lines[0]["valid"].get<bool>());
   EXPECT_EQ(run.lines[0]["t"], "2021-06-01T04:12:00.250Z");
   EXPECT_NE(run.lines[0]["error"].get<std::string>().find("fewer than 3"), std::string::npos);
@@ -40,7 +41,7 @@ TEST(HandwrittenLog, EveryLineGivesOneFixAndErrorsNameTheirLine) {
 TEST(HandwrittenLog, PerOrientationPoolsTheFramesOfOrientation3) {
   const std::string data = DSS_TEST_DATA;
   const auto run = dss::test::run_dss("solve --log " + data + "/handwritten_log.jsonl --per-orientation");
-  ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+  ASSERT_EQ(run.exit_code, 1) << run.stderr_text;  // malformed lines: exit status 1
   // 3 malformed, the orientation-less line 4... is malformed; orientation 3 (lines 1-3) and 4.
   // Orientation 3 pools one frame of one star and the two inconsistent four-star frames: every
   // frame is refused, so the pool is one invalid fix saying why.
@@ -61,12 +62,12 @@ TEST(HandwrittenLog, LeapSecondFileFromTzdataGivesTheSameFixes) {
   if (!std::ifstream(tz)) GTEST_SKIP() << "tzdata's leap-seconds.list is not installed";
   const auto a = dss::test::run_dss("solve --log " + data + "/handwritten_log.jsonl");
   const auto b = dss::test::run_dss("solve --log " + data + "/handwritten_log.jsonl --leap-seconds " + tz);
-  ASSERT_EQ(b.exit_code, 0) << b.stderr_text;
+  ASSERT_EQ(b.exit_code, a.exit_code) << b.stderr_text;
   EXPECT_EQ(a.lines, b.lines);
   dss::test::ScratchDir dir("dss_leapfile");
   const auto bad = dss::test::run_dss("solve --log " + data + "/handwritten_log.jsonl --leap-seconds " +
                                       dir.write("bad.list", "2272060800 10\n2287785600 x\n"));
-  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(bad.exit_code, 1);  // an input file rejected (docs/host-inputs.md)
   EXPECT_NE(bad.stderr_text.find("bad.list: line 2"), std::string::npos) << bad.stderr_text;
   EXPECT_TRUE(bad.lines.empty());
 }

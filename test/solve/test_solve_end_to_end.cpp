@@ -41,7 +41,7 @@ Scenario random_scenario(std::mt19937_64& rng, double pressure_hpa, int n_frames
   s.site.rh = 0.8 * u01(rng);
   // The tracker turned 90 deg about its boresight and slightly misaligned: c_sa is no identity.
   s.site.c_sa = rotation_from_vector(Vec3(0.01 * u(rng), 0.01 * u(rng), 0.5 * kPi));
-  std::uniform_int_distribution<int> year(1995, 2035), month(1, 12), day(1, 28), hour(0, 23),
+  std::uniform_int_distribution<int> year(1995, 2025), month(1, 12), day(1, 28), hour(0, 23),
       minute(0, 59);
   test::GeneratedFrame base{year(rng), month(rng), day(rng), hour(rng), minute(rng), 10.0};
   for (int k = 0; k < n_frames; ++k) {

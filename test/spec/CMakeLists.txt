@@ -1,4 +1,4 @@
-# Spec conformance: checks written from DESIGN.md alone (§3-§7), without reading the
+# Spec conformance: checks written from the docs alone (docs/conventions.md, docs/file-formats.md, app/protocol/PROTOCOL.md, docs/sensors.md), without reading the
 # implementation. Their own ERFA synthesiser (synth.py: eraAtco13, eraC2t06a and the §3
 # conventions), their own frame builder (proto.py: COBS, CRC-32C from §5) and their own sensor
 # emulators on ptys (tiltemu.py, st16emu.py from §6) feed the dss tool exactly as an outside check

@@ -1,14 +1,14 @@
 #!/usr/bin/python3
-"""Outside, spec-only check of `dss calibrate` (DESIGN.md sections 3/4, paper section 3-4, Table 1).
+"""Outside, spec-only check of `dss calibrate` (docs/conventions.md, docs/file-formats.md, paper section 3-4, Table 1).
 
-Synthesises calibration campaigns with synth.py (ERFA, written from DESIGN.md alone), injects every
+Synthesises calibration campaigns with synth.py (ERFA, written from the docs alone (docs/conventions.md, docs/file-formats.md, app/protocol/PROTOCOL.md, docs/sensors.md)), injects every
 Table 1 parameter in the DESIGN section 3 sign conventions, runs `dss calibrate` and `dss solve`
 and checks: recovery within 3 reported sigma, sigma plausibility (Monte Carlo), feeding the fitted
 calibration back to `dss solve` on a held-out log, flags on poor campaigns, malformed input.
 
   DSS=/path/to/dss /usr/bin/python3 check_calibrate.py [-v]
 
-Conventions used for the injection (DESIGN.md section 3):
+Conventions used for the injection (docs/conventions.md):
   r_x, r_y : n_hat = C(r) n_bar, C(r) = exp(-[r]x); raw readings are produced by inverting
              the chain raw -> eq.56 -> eq.7 -> eq.53 -> eq.6 (synth.frame(calib=...)).
   dt_s     : delta_t = true - stamped: each frame is observed at t_true and stamped t_true - dt.
@@ -532,7 +532,7 @@ def check_malformed():
     c = write_json('{"calibration": {"T_cal_c": null, "dt_s": null}}', "nullcfg.json")
     rc, res, err, rep, cmd = calibrate(glog, c)
     info("config with null values ({\"calibration\": {\"T_cal_c\": null, \"dt_s\": null}})",
-         "rc=%d; T_cal_c used = %s (null is taken as 'absent' -> default; DESIGN.md is silent on null)"
+         "rc=%d; T_cal_c used = %s (null is taken as 'absent' -> default; docs/file-formats.md is silent on null)"
          % (rc, res["calibration"]["T_cal_c"] if res else None))
 
     # bad log lines: a clear per-line report and a counted drop; the fit goes on and stays right

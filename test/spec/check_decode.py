@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Conformance checks for `dss decode` against DESIGN.md section 5 (frames built by hand)."""
+"""Conformance checks for `dss decode` against app/protocol/PROTOCOL.md (frames built by hand)."""
 import atexit, calendar, json, math, os, random, shutil, struct, subprocess, sys, tempfile
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from proto import *

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Conformance checks for `dss solve` against DESIGN.md sections 3-4 (spec only)."""
+"""Conformance checks for `dss solve` against docs/conventions.md, docs/file-formats.md (spec only)."""
 import atexit, shutil, tempfile
 import json, math, os, subprocess, sys
 import numpy as np

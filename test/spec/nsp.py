@@ -1,4 +1,4 @@
-"""NSP framing helpers written from DESIGN.md s6."""
+"""NSP framing helpers written from docs/sensors.md."""
 FEND, FESC, TFEND, TFESC = 0xC0, 0xDB, 0xDC, 0xDD
 
 def crc16_mcrf4xx(data: bytes, crc=0xFFFF) -> int:

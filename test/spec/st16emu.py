@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""ST-16RT NSP emulator from DESIGN.md s6 + the documented result layout (st16rt_wire.hpp comment).
+"""ST-16RT NSP emulator from docs/sensors.md + the documented result layout (st16rt_wire.hpp comment).
 policy(req_index, attempt_frame, emu) -> list of raw bytes chunks to send (or None for silence)."""
 import os, pty, tty, select, threading, time, struct, sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))

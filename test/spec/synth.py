@@ -1,6 +1,6 @@
-"""Synthesize DSS observation-log frames from DESIGN.md sections 3/4 alone, using ERFA.
+"""Synthesize DSS observation-log frames from docs/conventions.md, docs/file-formats.md alone, using ERFA.
 
-Conventions used (DESIGN.md section 3):
+Conventions used (docs/conventions.md):
   F_T = NED; C_NT = R3(psi); C_LN = R1(pi) = diag(1,-1,-1); g down; g_T = [0,0,1].
   s_S = C_SA C_AL C_LN C_NT C_TF s_F  (C_XY maps F_Y vectors into F_X)
   inclinometer: theta_x = atan2(-g_y, -g_z), theta_y = atan2(g_x, -g_z) (of the sub-sensor-frame g)

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Black-box checks of `dss probe --tilt` against tiltemu.py (DESIGN.md s6/s7). Rerun: python3 tilt_tests.py [name...]"""
+"""Black-box checks of `dss probe --tilt` against tiltemu.py (docs/sensors.md/s7). Rerun: python3 tilt_tests.py [name...]"""
 import os
 import sys, json, time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))

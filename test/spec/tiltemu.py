@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Tuff Tilt Digital emulator written from DESIGN.md section 6 only.
+"""Tuff Tilt Digital emulator written from docs/sensors.md only.
 
 Commands: *ttss<CMD>\r\n.  Replies: SIM `$-00.920,-00.210,030.045,N1212\r\n` (default) or,
 after SO-XDR, `$YXXDR,A,<Y>,D,N,A,<X>,D,E,C,<T>,C,T-<sn>*hh\r\n` (NMEA XOR checksum over the chars

@@ -29,7 +29,7 @@ def run(dss, *args):
 
 def subcommands(dss):
     text = run(dss, "--help")
-    listing = text.split("commands:", 1)[1]
+    listing = text.split("commands:", 1)[1].split("exit status", 1)[0]
     return [m.group(1) for m in re.finditer(r"^  (\S+)\s", listing, re.M)]
 
 
