@@ -30,13 +30,17 @@ flat = lambda o: o["r_x"] + o["r_y"] + [o["dt_s"], o["dphi_rad"]] + o["S"] + o["
 names = ["r_x1", "r_x2", "r_x3", "r_y1", "r_y2", "r_y3", "dt_s", "dphi_rad", "S_x", "S_y",
          "K_S_x", "K_S_y", "K_Z_x", "K_Z_y"]
 fit, sig, truth = flat(r["calibration"]), flat(r["sigma"]), flat(t["calibration"])
+# Parameters the campaign cannot observe are held at the configured value and listed as held
+# (docs/host-inputs.md); every other one is within 3 sigma of the injection.
+held = set(r.get("held", []))
+assert held <= set(r["unobservable"]), (held, r["unobservable"])
 bad = [f"{n}: fit {f:.6g} truth {x:.6g} sigma {s:.3g}" for n, f, s, x in zip(names, fit, sig, truth)
-       if not abs(f - x) < 3 * s]
+       if n not in held and not abs(f - x) < 3 * s]
 assert not bad, bad
 a = r["metrics"]["after"]
 ratio = a["sigma_T_m"] / a["predicted_sigma_T_m"]
 assert abs(ratio - 1) < 0.25, (plan, a)
-print(f"{plan}: {r['fit']['n_frames']} frames; all 14 parameters within 3 sigma; sigma_T "
+print(f"{plan}: {r['fit']['n_frames']} frames; {14 - len(held)} parameters within 3 sigma, {len(held)} held; sigma_T "
       f"{r['metrics']['before']['sigma_T_m']:.0f} m -> {a['sigma_T_m']:.0f} m "
       f"(noise alone {a['predicted_sigma_T_m']:.0f} m); unobservable: {' '.join(r['unobservable']) or 'none'}")
 if plan == "articulate":
