@@ -13,7 +13,9 @@ if(TARGET dss)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_outputs.py $<TARGET_FILE:dss>)
   set_tests_properties(host.outputs PROPERTIES LABELS unit TIMEOUT 300)
 endif()
-if(TARGET dss)
+# Not under the sanitizers: the check caps the address space (RLIMIT_AS), which leaves no room
+# for ASan's shadow memory.
+if(TARGET dss AND NOT DSS_SANITIZE)
   add_test(NAME host.limits
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_limits.py $<TARGET_FILE:dss>)
   set_tests_properties(host.limits PROPERTIES LABELS unit TIMEOUT 300)
