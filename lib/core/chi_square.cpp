@@ -1,6 +1,7 @@
 #include "core/chi_square.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace dss {
 
@@ -51,7 +52,7 @@ double regularized_gamma_p(double a, double x) {
 }
 
 double chi_square_threshold(int dof, double p_exceed) {
-  if (dof < 1 || !(p_exceed > 0.0) || !(p_exceed < 1.0)) return NAN;
+  if (dof < 1 || !(p_exceed > 0.0) || !(p_exceed < 1.0)) return std::numeric_limits<double>::quiet_NaN();
   const double a = 0.5 * dof;
   // Bracket [lo, hi] on the upper tail Q, which falls monotonically in x.
   double lo = 0.0, hi = dof + 10.0 * std::sqrt(2.0 * dof) + 10.0;
@@ -67,7 +68,7 @@ double chi_square_threshold(int dof, double p_exceed) {
 double normal_upper_tail(double z) { return 0.5 * std::erfc(z / std::sqrt(2.0)); }
 
 double normal_quantile(double p) {
-  if (!(p > 0.0) || !(p < 1.0)) return NAN;
+  if (!(p > 0.0) || !(p < 1.0)) return std::numeric_limits<double>::quiet_NaN();
   static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,
                                  -2.759285104469687e+02, 1.383577518672690e+02,
                                  -3.066479806614716e+01, 2.506628277459239e+00};
