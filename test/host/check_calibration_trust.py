@@ -12,16 +12,11 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checklist import check, finish  # noqa: E402
+
 DSS = sys.argv[1]
 WORK = tempfile.mkdtemp(prefix="dss_caltrust_")
-failures = 0
-
-
-def check(name, ok, detail=""):
-    global failures
-    print(("PASS " if ok else "FAIL ") + name + ("" if ok else "  -- " + detail))
-    if not ok:
-        failures += 1
 
 
 def run(args):
@@ -65,5 +60,4 @@ rc, _, err = run(["upload-calibration", path("unusable.json"), "--port", "tcp:12
 check("upload-calibration refuses an unusable result, naming why, before opening the link",
       rc == 1 and "unusable" in err and "tcp" not in err.lower().split("unusable")[0][-40:], "rc=%d %s" % (rc, err[-300:]))
 
-print("%d failed" % failures)
-sys.exit(1 if failures else 0)
+finish()

@@ -12,16 +12,11 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checklist import check, finish  # noqa: E402
+
 DSS = sys.argv[1]
 WORK = tempfile.mkdtemp(prefix="dss_hostile_")
-failures = 0
-
-
-def check(name, ok, detail=""):
-    global failures
-    print(("PASS " if ok else "FAIL ") + name + ("" if ok else "  -- " + detail))
-    if not ok:
-        failures += 1
 
 
 def run(args, stdin=None):
@@ -155,5 +150,4 @@ rc, f, err = run(["solve", "--log", WORK])
 check("a directory given as --log is refused (not read as an empty log)",
       rc != 0 and "directory" in err and not f, "rc=%d %s" % (rc, err[-200:]))
 
-print("%d failed" % failures)
-sys.exit(1 if failures else 0)
+finish()

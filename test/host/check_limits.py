@@ -11,18 +11,13 @@ import resource
 import subprocess
 import sys
 import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checklist import check, finish  # noqa: E402
 import time
 
 DSS = sys.argv[1]
 WORK = tempfile.mkdtemp(prefix="dss_limits_")
-failures = 0
-
-
-def check(name, ok, detail=""):
-    global failures
-    print(("PASS " if ok else "FAIL ") + name + ("" if ok else "  -- " + detail))
-    if not ok:
-        failures += 1
 
 
 def limit_memory():
@@ -71,5 +66,4 @@ rc, out, err, secs = run(["montecarlo", "--figure", "7", "--steps", "50", "--ima
 check("a montecarlo run of more than a second shows a progress bar with an ETA",
       rc == 0 and "ETA" in err and "100%" in err, "rc=%d %.1f s %s" % (rc, secs, err[-300:]))
 
-print("%d failed" % failures)
-sys.exit(1 if failures else 0)
+finish()
