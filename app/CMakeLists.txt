@@ -6,7 +6,7 @@ add_subdirectory(settings)
 add_library(dss_firmware_app STATIC firmware/fix_engine.cpp)
 target_include_directories(dss_firmware_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dss_firmware_app PUBLIC dss_core dss_astro dss_fix dss_catalog_firmware dss_drivers
-  dss_protocol dss_settings PRIVATE dss_warnings dss_firmware_codegen)
+  dss_protocol dss_integrity_config dss_settings PRIVATE dss_warnings dss_firmware_codegen)
 
 if(DSS_TARGET_MCU)
   # One bare-metal image per entry point, each linked with the start-up and the linker script,

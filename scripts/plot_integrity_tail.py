@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Tail of error / protection level (docs/integrity.md) from dss_integrity_rates --csv."""
+"""Tail of error / protection level (docs/integrity.md) from `dss montecarlo --figure integrity`'s integrity_frames.csv."""
 import csv
 import sys
 

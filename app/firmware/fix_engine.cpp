@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "catalog/catalog.hpp"
+#include "protocol/integrity_config.hpp"
 
 namespace dss::firmware {
 
@@ -37,7 +38,6 @@ fix::PipelineConfig pipeline_config(const protocol::Settings& s) {
     for (int k = 0; k < 3; ++k) p.c_sa(r, k) = s.mount.c_sa[3 * r + k];
   p.noise.sigma_star_rad = s.noise.sigma_star_arcsec * kRadPerArcsec;
   p.noise.sigma_incl_rad = s.noise.sigma_incl_arcsec * kRadPerArcsec;
-  p.noise.sigma_floor_rad = s.integrity.sigma_floor_arcsec * kRadPerArcsec;
   p.eop.dut1_s = s.eop.dut1_s;
   p.eop.xp_rad = s.eop.xp_arcsec * kRadPerArcsec;
   p.eop.yp_rad = s.eop.yp_arcsec * kRadPerArcsec;
@@ -52,13 +52,7 @@ fix::PipelineConfig pipeline_config(const protocol::Settings& s) {
   p.xi_rad = s.deflection.xi_arcsec * kRadPerArcsec;
   p.eta_rad = s.deflection.eta_arcsec * kRadPerArcsec;
   p.unit_norm = s.batch.solver == static_cast<std::uint8_t>(protocol::SolverKind::kUnitNorm);
-  p.integrity.p_false_alarm = s.integrity.p_false_alarm;
-  p.integrity.integrity_risk = s.integrity.integrity_risk;
-  p.integrity.p_fault_per_star = s.integrity.p_fault_per_star;
-  p.integrity.max_excluded = s.integrity.max_excluded;
-  p.incl_checks.temp_min_c = s.integrity.incl_temp_min_c;
-  p.incl_checks.temp_max_c = s.integrity.incl_temp_max_c;
-  p.incl_checks.frozen_frames = s.integrity.incl_frozen_frames;
+  protocol::apply_integrity_settings(s.integrity, p);
   p.fast_path_max_s = kFastPathMaxS;
   return p;
 }

@@ -48,7 +48,8 @@ inline constexpr double kIllConditionedWarning = 1e5;
 inline constexpr double kFastPathMaxS = 60.0;
 
 // The pipeline's configuration from the settings in use (the host builds the same from a
-// configuration file: host/pipeline_config.hpp).
+// configuration file: host/solve_pipeline.hpp; both map the integrity settings through
+// protocol/integrity_config.hpp).
 fix::PipelineConfig pipeline_config(const protocol::Settings& s);
 
 // The FIX and INTEGRITY messages of a pipeline fix (fix_sequence left 0 for the sender).

@@ -53,4 +53,27 @@ std::vector<SeenStar> observe_real_sky(const RealSkyConfig& cfg, std::int64_t t_
   return out;
 }
 
+std::uint32_t nearest_other_star(std::uint32_t id, double mag_limit, double max_sep_rad) {
+  catalog::CatalogEntry self;
+  if (!catalog::find_by_id(id, self)) return 0;
+  const auto dir = [](const catalog::CatalogEntry& e) {
+    return Vec3(std::cos(e.dec_rad) * std::cos(e.ra_rad), std::cos(e.dec_rad) * std::sin(e.ra_rad),
+                std::sin(e.dec_rad));
+  };
+  const Vec3 u = dir(self);
+  double best_cos = std::cos(max_sep_rad);
+  std::uint32_t best = 0;
+  const std::size_t n = catalog::size();
+  for (std::size_t i = 0; i < n; ++i) {
+    catalog::CatalogEntry e;
+    if (!catalog::entry_at(i, e) || e.id == id || static_cast<double>(e.v_mag) > mag_limit) continue;
+    const double c = dir(e).dot(u);
+    if (c > best_cos) {
+      best_cos = c;
+      best = e.id;
+    }
+  }
+  return best;
+}
+
 }  // namespace dss::hil

@@ -39,4 +39,11 @@ std::vector<SeenStar> observe_real_sky(const RealSkyConfig& cfg, std::int64_t t_
                                        double lat_rad, double lon_rad, double h_m, const Mat3& c_fs,
                                        std::mt19937_64& rng);
 
+// The catalog star of V <= mag_limit nearest to star `id` (itself excluded) within max_sep_rad:
+// what a tracker that misidentifies `id` reports in its place. Returns its id, or 0 when `id` is
+// not in the catalog or no star is that close.
+std::uint32_t nearest_other_star(std::uint32_t id, double mag_limit, double max_sep_rad);
+// A neighbour farther than this is not a plausible confusion.
+inline constexpr double kMaxNeighbourRad = 5.0 * kRadPerDeg;
+
 }  // namespace dss::hil

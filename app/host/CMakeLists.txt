@@ -11,7 +11,7 @@ add_library(dss_host STATIC
   solve_pipeline.cpp
   validated_json.cpp)
 target_include_directories(dss_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(dss_host PUBLIC dss_core dss_astro dss_fix dss_protocol nlohmann_json::nlohmann_json
+target_link_libraries(dss_host PUBLIC dss_core dss_astro dss_fix dss_protocol dss_integrity_config nlohmann_json::nlohmann_json
   PRIVATE dss_warnings)
 
 # The built-in (host, V <= 9) catalog as the solve pipeline's star lookup. A target of its own so

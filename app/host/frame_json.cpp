@@ -209,7 +209,7 @@ nlohmann::ordered_json settings_to_json(const protocol::Settings& s) {
                 {"solver", s.batch.solver ? "unit_norm" : "linear"},
                 {"motion_policy", s.batch.motion_policy ? "hold" : "flag"}};
   j["limits"] = {{"max_pair_gap_us", s.limits.max_pair_gap_us},
-                 {"outlier_k_sigma", s.limits.outlier_k_sigma},
+                 {"outlier_k_sigma", s.limits.retired_outlier_k_sigma},
                  {"motion_incl_sigma_arcsec", s.limits.motion_incl_sigma_arcsec},
                  {"motion_rate_deg_s", s.limits.motion_rate_deg_s},
                  {"settle_ms", s.limits.settle_ms}};

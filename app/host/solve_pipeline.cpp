@@ -5,6 +5,7 @@
 #include "core/frames.hpp"
 #include "core/geodesy.hpp"
 #include "core/inclinometer_model.hpp"
+#include "protocol/integrity_config.hpp"
 
 namespace dss::host {
 
@@ -43,13 +44,7 @@ fix::PipelineConfig pipeline_config(const Config& c, const PipelineOptions& o) {
   p.xi_rad = c.xi_arcsec * kRadPerArcsec;
   p.eta_rad = c.eta_arcsec * kRadPerArcsec;
   p.unit_norm = o.unit_norm;
-  p.integrity.p_false_alarm = c.integrity.p_false_alarm;
-  p.integrity.integrity_risk = c.integrity.integrity_risk;
-  p.integrity.p_fault_per_star = c.integrity.p_fault_per_star;
-  p.integrity.max_excluded = c.integrity.max_excluded;
-  p.incl_checks.temp_min_c = c.integrity.incl_temp_min_c;
-  p.incl_checks.temp_max_c = c.integrity.incl_temp_max_c;
-  p.incl_checks.frozen_frames = c.integrity.incl_frozen_frames;
+  protocol::apply_integrity_settings(c.integrity, p);
   p.fast_path_max_s = o.fast_path_max_s;
   p.h_m = o.h_m;
   p.diurnal_aberration = o.diurnal_iteration;

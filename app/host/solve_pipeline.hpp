@@ -44,7 +44,8 @@ struct PipelineCounters {
 };
 
 // The pipeline configuration of a configuration file and the options (the firmware builds the
-// same from its settings: firmware/fix_engine.hpp).
+// same from its settings: firmware/fix_engine.hpp; the integrity group through the one mapping of
+// protocol/integrity_config.hpp).
 fix::PipelineConfig pipeline_config(const Config& config, const PipelineOptions& options);
 
 // One pipeline for a whole log, as the firmware keeps one: the astronomy's fast path and the

@@ -10,3 +10,8 @@ add_library(dss_protocol STATIC
   settings.cpp)
 target_include_directories(dss_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(dss_protocol PUBLIC dss_hal dss_defaults PRIVATE dss_core dss_warnings dss_firmware_codegen)
+
+# The integrity settings into the fix pipeline's configuration (firmware and host share it); its
+# own library so that the protocol codec itself does not depend on the fix pipeline.
+add_library(dss_integrity_config STATIC integrity_config.cpp)
+target_link_libraries(dss_integrity_config PUBLIC dss_protocol dss_fix PRIVATE dss_core dss_warnings dss_firmware_codegen)

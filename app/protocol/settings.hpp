@@ -72,7 +72,10 @@ struct BatchSettings {
 
 struct LimitSettings {
   std::uint32_t max_pair_gap_us = 250000;   // tracker/inclinometer gap beyond which: stale
-  double outlier_k_sigma = 4.0;             // star rejected when |residual| > k sigma_predicted
+  // Retired: the chi-square test and exclusion of IntegritySettings replaced the k-sigma star
+  // rejection. The field keeps its place, range and SET_LIMITS index so that stored records and
+  // older hosts read and write as before; nothing in the fix path reads it.
+  double retired_outlier_k_sigma = 4.0;
   double motion_incl_sigma_arcsec = 30.0;   // inclinometer std over the window: moving above
   double motion_rate_deg_s = 0.05;          // tracker attitude rate: moving above
   std::uint32_t settle_ms = 2000;           // quiet time after motion before fixes count again
@@ -166,7 +169,7 @@ constexpr void visit_fields(BatchSettings& b, V& v) {
 template <class V>
 constexpr void visit_fields(LimitSettings& l, V& v) {
   v.u32(l.max_pair_gap_us, 1000, 2000000);
-  v.f64(l.outlier_k_sigma, 2.0, 20.0);
+  v.f64(l.retired_outlier_k_sigma, 2.0, 20.0);
   v.f64(l.motion_incl_sigma_arcsec, 0.1, 3600.0);
   v.f64(l.motion_rate_deg_s, 0.001, 90.0);
   v.u32(l.settle_ms, 0, 60000);

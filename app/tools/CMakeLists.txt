@@ -21,6 +21,7 @@ add_executable(dss
   cmd_hil.cpp
   cmd_input_fields.cpp
   cmd_montecarlo.cpp
+  montecarlo_integrity.cpp
   cmd_probe.cpp
   cmd_record_frame.cpp
   cmd_simulate.cpp
@@ -30,7 +31,7 @@ add_executable(dss
   port_spec.cpp)
 target_include_directories(dss PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(dss PRIVATE dss_tools_live dss_tools_options dss_host dss_calib dss_host_catalog dss_host_sim dss_astro_iau2000a dss_sim
-  dss_sim_catalog dss_real_sky
+  dss_sim_catalog dss_real_sky dss_fault_montecarlo
   dss_drivers dss_protocol dss_hal_posix dss_hal_libusb dss_emulators CLI11::CLI11 dss_warnings)
 # The tracker emulated by the host tools reports stars the firmware's catalog holds.
 target_compile_definitions(dss PRIVATE DSS_FIRMWARE_CATALOG_VMAX=${DSS_FIRMWARE_CATALOG_VMAX})

@@ -67,6 +67,7 @@ struct HilOptions {
   std::uint64_t seed = defaults::kSeed;
   std::string body;
   // Faults.
+  double misidentify_rate = 0.0;  // per star: the tracker reports its nearest neighbour's id
   double tracker_drop = 0, tracker_flip = 0, incl_drop = 0, incl_flip = 0, link_flip = 0;
   double unplug_incl_at_s = -1, unplug_s = 5, stall_tracker_at_s = -1, stall_s = 3;
   double corrupt_command_at_s = -1;
@@ -170,6 +171,9 @@ int run_hil(int argc, char** argv) {
   Noise noise;
   add_noise_options(app, noise);
   add_seed_option(app, o.seed);
+  app.add_option("--misidentify-rate", o.misidentify_rate,
+                 "tracker: probability a star's id is replaced by its nearest catalog neighbour's")
+      ->check(CLI::Range(0.0, 1.0));
   app.add_option("--tracker-drop", o.tracker_drop, "tracker link: probability a byte is dropped")->check(CLI::Range(0.0, 1.0));
   app.add_option("--tracker-flip", o.tracker_flip, "tracker link: probability a byte has a bit flipped")->check(CLI::Range(0.0, 1.0));
   app.add_option("--incl-drop", o.incl_drop, "inclinometer link: probability a byte is dropped")->check(CLI::Range(0.0, 1.0));
@@ -223,7 +227,8 @@ int run_hil(int argc, char** argv) {
   sky.max_stars = o.stars;
   sky.sigma_star_rad = o.sigma_star_arcsec * kRadPerArcsec;
   const double lat_rad = o.lat_deg * kRadPerDeg, lon_rad = o.lon_deg * kRadPerDeg;
-  emu::SceneModel scene(sc, std::make_unique<hil::RealSkySource>(sky, lat_rad, lon_rad, o.h_m));
+  emu::SceneModel scene(sc, std::make_unique<hil::RealSkySource>(sky, lat_rad, lon_rad, o.h_m,
+                                                                     o.misidentify_rate));
   emu::St16Device tracker_dev(scene);
   emu::TiltDevice tilt_dev(scene);
   if (!o.truth_path.empty()) {

@@ -12,10 +12,12 @@
 #include <thread>
 #include <vector>
 
+#include "hil/fault_montecarlo.hpp"
 #include "sim/catalog_sky.hpp"
 #include "sim/montecarlo.hpp"
 #include "sim/performance_map.hpp"
 #include "sim/sky_source.hpp"
+#include "tools/montecarlo_integrity.hpp"
 #include "tools/output_file.hpp"
 #include "tools/progress_bar.hpp"
 #include "tools/work_budget.hpp"
@@ -34,7 +36,8 @@ using sim::SweepConfig;
 using sim::TiltModel;
 
 struct Options {
-  int figure = 7;
+  int figure = 7;  // 0: the integrity figure
+  std::string figure_name;
   bool quick = false;
   std::string out_dir;
   int threads = 0;
@@ -53,6 +56,8 @@ struct Options {
   std::string write_sky;
   bool unit_norm = false;
   bool fixed_sky = false;
+  long frames = 0;  // integrity: 0 = 100 000 (quick 5 000)
+  hil::FaultMonteCarloOptions faults;
 };
 
 // The sizes of each figure (options, else the figure's default or --quick size).
@@ -70,6 +75,8 @@ WorkEstimate montecarlo_work(const Options& o, int threads) {
     case 7: solves = 1.0 * sweep_steps(o) * sweep_images(o); break;
     case 8: solves = 1.0 * sweep_steps(o) * sweep_images(o) * static_cast<double>(o.headings_deg.size()); break;
     case 9: solves = fig9_images(o); break;
+    // About 1.5 ms a frame: the sky scan, then the pipeline with its test and exclusion.
+    case 0: return {static_cast<double>(o.faults.frames), "frames", o.faults.frames * 1.5e-3, 0.0};
     default: solves = 2.0 * map_grid(o) * map_grid(o) * map_trials(o); break;
   }
   return {solves, "solves", solves * 0.3e-6 * o.max_stars / threads, 0.0};
@@ -346,6 +353,38 @@ int run_fig10(const Options& o, const sim::SkySource& sky, SweepConfig config) {
   return finish_stdout("dss montecarlo", kExitOk);
 }
 
+// The integrity figure's options: its size, the faults and the integrity settings (the ranges of
+// SET_INTEGRITY, docs/integrity.md).
+void add_integrity_options(CLI::App& app, Options& o) {
+  auto& f = o.faults;
+  app.add_option("--frames", o.frames, "integrity: frames (default 100 000, quick 5 000)")->check(CLI::Range(1L, 100000000L));
+  app.add_option("--fault-rate", f.fault_rate, "integrity: probability of one fault per frame, the classes in turn")
+      ->check(CLI::Range(0.0, 1.0));
+  const struct {
+    const char* flag;
+    hil::StarFault fault;
+    const char* what;
+  } classes[] = {
+      {"--misidentify-rate", hil::StarFault::kMisidentified, "a misidentified star (0.1-3 deg)"},
+      {"--catalog-offset-rate", hil::StarFault::kCatalogOff, "a catalog place 30\"-5' off"},
+      {"--swap-rate", hil::StarFault::kSwapped, "two swapped ids"},
+      {"--stuck-rate", hil::StarFault::kStuck, "a stuck list"},
+      {"--hot-pixel-rate", hil::StarFault::kHotPixel, "a hot pixel (a false star)"},
+  };
+  for (const auto& c : classes)
+    app.add_option(c.flag, f.class_rate[static_cast<std::size_t>(c.fault)],
+                   std::string("integrity: probability per frame of ") + c.what + " (any of these replaces --fault-rate)")
+        ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--p-false-alarm", f.integrity.p_false_alarm, "integrity: the test's false-alarm probability")
+      ->check(CLI::Range(1e-9, 0.5));
+  app.add_option("--integrity-risk", f.integrity.integrity_risk, "integrity: risk of the protection level")
+      ->check(CLI::Range(1e-12, 0.5));
+  app.add_option("--p-fault-per-star", f.integrity.p_fault_per_star, "integrity: prior fault probability of a star")
+      ->check(CLI::Range(1e-9, 0.5));
+  app.add_option("--max-excluded", f.integrity.max_excluded, "integrity: stars one frame may lose to exclusion")
+      ->check(CLI::Range(0, 4));
+}
+
 }  // namespace
 
 int run_montecarlo(int argc, char** argv) {
@@ -353,9 +392,10 @@ int run_montecarlo(int argc, char** argv) {
                "CSV tables in --out."};
   app.name("dss montecarlo");
   Options o;
-  app.add_option("--figure", o.figure, "paper figure: 7 (random orientations), 8 (fixed headings), "
-                 "9 (one step's scatter and 3-sigma ellipse), 10 (performance map)")
-      ->required()->check(CLI::IsMember({7, 8, 9, 10}));
+  app.add_option("--figure", o.figure_name, "paper figure: 7 (random orientations), 8 (fixed headings), "
+                 "9 (one step's scatter and 3-sigma ellipse), 10 (performance map); or integrity "
+                 "(false-alarm, missed-detection and exclusion rates with tracker faults)")
+      ->required()->check(CLI::IsMember({"7", "8", "9", "10", "integrity"}));
   app.add_option("--out", o.out_dir, "output directory (created)")->required();
   app.add_flag("--quick", o.quick, "small sizes, for tests");
   app.add_option("--threads", o.threads, "worker threads (default: all cores; results do not depend on it)")
@@ -399,10 +439,14 @@ int run_montecarlo(int argc, char** argv) {
                "sidereal time)");
   app.add_flag("--unit-norm", o.unit_norm,
                "solve with the exact unit-norm solve (eq. 17-22) instead of eq. 25");
+  add_integrity_options(app, o);
   bool force = false;
   app.add_flag("--force", force, "run even when the estimated work is above the limit (600 s)");
   app.get_formatter()->column_width(34);
   CLI11_PARSE(app, argc, argv);
+  o.figure = o.figure_name == "integrity" ? 0 : std::stoi(o.figure_name);
+  o.faults.frames = o.frames > 0 ? o.frames : (o.quick ? 5000 : 100000);
+  o.faults.seed = o.seed;
   std::string error;
   if (!site_options.resolve(error)) {
     std::fprintf(stderr, "dss montecarlo: %s\n", error.c_str());
@@ -436,6 +480,7 @@ int run_montecarlo(int argc, char** argv) {
   config.threads = o.threads > 0 ? o.threads : static_cast<int>(hw > 0 ? hw : 1);
 
   if (!work_allowed("dss montecarlo", montecarlo_work(o, config.threads), force)) return kExitUsage;
+  if (o.figure == 0) return run_integrity_figure(o.faults, o.out_dir);
   const Timer sky_timer;
   const sim::StarListSky sky = o.sky == "catalog" ? sim::make_catalog_sky(o.mag_limit)
                                                   : sim::make_synthetic_sky(o.mag_limit, o.seed);

@@ -10,11 +10,13 @@
 #include <fstream>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "host/config.hpp"
 #include "host/observation_log.hpp"
+#include "hil/real_sky.hpp"
 #include "host/simulated_log.hpp"
 #include "sim/catalog_sky.hpp"
 #include "sim/orientation_plan.hpp"
@@ -62,6 +64,22 @@ bool write_outputs(const std::string& log_path, const std::string& log,
   std::fprintf(stderr, "dss simulate: %s\n",
                (!log_file.ok() ? log_file.error() : truth_file.error()).c_str());
   return false;
+}
+
+// Names each star, with probability `rate`, as its nearest catalog neighbour (the measured
+// vector stays that of the star seen); returns how many.
+long misidentify_stars(sim::SimulatedFrame& f, double rate, double mag_limit, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  long n = 0;
+  for (sim::SimulatedStar& s : f.stars) {
+    if (u01(rng) >= rate) continue;
+    catalog::CatalogEntry e;
+    const std::uint32_t other = hil::nearest_other_star(s.id, mag_limit, hil::kMaxNeighbourRad);
+    if (other == 0 || !catalog::find_by_id(other, e)) continue;
+    s = sim::simulated_star(e, s.v_s);
+    ++n;
+  }
+  return n;
 }
 
 }  // namespace
@@ -138,6 +156,12 @@ int run_simulate(int argc, char** argv) {
   app.add_flag("--ids-only", ids_only,
                "write only star ids (the solver then looks stars up in the built-in catalog)");
   add_seed_option(app, seed);
+  double misidentify_rate = 0.0;
+  app.add_option("--misidentify-rate", misidentify_rate,
+                 "probability per star that the log names its nearest catalog neighbour (V <= "
+                 "--mag-limit, within 5 deg) in its place: the tracker fault the integrity test "
+                 "must catch")
+      ->check(CLI::Range(0.0, 1.0));
   bool force = false;
   app.add_flag("--force", force, "run even when the estimated work (600 s) or log (1 GB) is above the limit");
   app.get_formatter()->column_width(32);
@@ -247,8 +271,10 @@ int run_simulate(int argc, char** argv) {
   const sim::StarListSky sky = sim::make_catalog_sky(mag_limit);
   const sim::SceneSimulator simulator(scene, sky);
   sim::Xoshiro256pp rng(seed);
+  // Its own stream: the frames are the same with and without the fault.
+  std::mt19937_64 fault_rng(seed ^ 0x6d697369646eULL);
   std::string log;
-  long written = 0, dropped = 0;
+  long written = 0, dropped = 0, misidentified = 0;
   ProgressBar bar("dss simulate");
   for (long k = 0; k < n_frames; ++k) {
     const double elapsed_s = static_cast<double>(k) / rate_hz;
@@ -264,6 +290,7 @@ int run_simulate(int argc, char** argv) {
       }
       continue;
     }
+    if (misidentify_rate > 0.0) misidentified += misidentify_stars(frame, misidentify_rate, mag_limit, fault_rng);
     log += host::simulated_frame_json(frame, ids_only).dump();
     log += '\n';
     ++written;
@@ -279,6 +306,8 @@ int run_simulate(int argc, char** argv) {
                "dss simulate: %ld frames (%zu orientations, plan %s) written to %s, truth to %s%s\n",
                written, plan.size(), plan_name.c_str(), log_path.c_str(), truth_path.c_str(),
                dropped ? " (some frames dropped: too few stars)" : "");
+  if (misidentify_rate > 0.0)
+    std::fprintf(stderr, "dss simulate: %ld stars misidentified (named as their nearest neighbour)\n", misidentified);
   return 0;
 }
 

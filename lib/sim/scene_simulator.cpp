@@ -31,6 +31,20 @@ Vec3 perturb_unit(const Vec3& v, double sigma_rad, Xoshiro256pp& rng) {
 SceneSimulator::SceneSimulator(const SceneConfig& config, const SkySource& sky)
     : config_(config), sky_(sky) {}
 
+SimulatedStar simulated_star(const catalog::CatalogEntry& e, const Vec3& v_s) {
+  SimulatedStar star;
+  star.id = e.id;
+  star.v_s = v_s;
+  star.ra_deg = e.ra_rad * kDegPerRad;
+  star.dec_deg = e.dec_rad * kDegPerRad;
+  star.pmra_mas_per_yr = e.pmra_rad_per_yr * kMasPerRad;
+  star.pmdec_mas_per_yr = e.pmdec_rad_per_yr * kMasPerRad;
+  star.plx_mas = e.parallax_rad * kMasPerRad;
+  // The catalog holds V to 0.01 mag as a float: write it as that decimal, not the float's tail.
+  star.mag = std::round(static_cast<double>(e.v_mag) * 100.0) / 100.0;
+  return star;
+}
+
 Status SceneSimulator::frame(const astro::UtcTime& t_stamp, double elapsed_s,
                              const PlannedOrientation& o, int orientation_index,
                              Xoshiro256pp& rng, SimulatedFrame& out) const {
@@ -89,17 +103,7 @@ Status SceneSimulator::frame(const astro::UtcTime& t_stamp, double elapsed_s,
     Vec3 s_s = c_sf * ap.star_f(place);
     if (refraction.active()) s_s = refraction.add(s_s, -g_s);
     if (!c.camera.in_field(s_s)) continue;
-    SimulatedStar star;
-    star.id = e.id;
-    star.v_s = perturb_unit(s_s.normalized(), c.sigma_star_rad, rng);
-    star.ra_deg = e.ra_rad * kDegPerRad;
-    star.dec_deg = e.dec_rad * kDegPerRad;
-    star.pmra_mas_per_yr = e.pmra_rad_per_yr * kMasPerRad;
-    star.pmdec_mas_per_yr = e.pmdec_rad_per_yr * kMasPerRad;
-    star.plx_mas = e.parallax_rad * kMasPerRad;
-    // The catalog holds V to 0.01 mag as a float: write it as that decimal, not the float's tail.
-    star.mag = std::round(static_cast<double>(e.v_mag) * 100.0) / 100.0;
-    f.stars.push_back(star);
+    f.stars.push_back(simulated_star(e, perturb_unit(s_s.normalized(), c.sigma_star_rad, rng)));
   }
   if (f.stars.size() < 3) return Status::kTooFewStars;
 

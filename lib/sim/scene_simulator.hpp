@@ -14,6 +14,7 @@
 
 #include "astro/apparent_place.hpp"
 #include "astro/refraction.hpp"
+#include "catalog/catalog.hpp"
 #include "core/defaults.hpp"
 #include "core/inclinometer_model.hpp"
 #include "core/status.hpp"
@@ -86,6 +87,9 @@ class SceneSimulator {
   SceneConfig config_;
   const SkySource& sky_;
 };
+
+// A log star: catalog entry e (its id and catalog fields) measured at v_s.
+SimulatedStar simulated_star(const catalog::CatalogEntry& e, const Vec3& v_s);
 
 // Tangent-plane noise of sigma per axis on a unit vector (isotropic), with the shared normals.
 Vec3 perturb_unit(const Vec3& v, double sigma_rad, Xoshiro256pp& rng);

@@ -9,6 +9,11 @@ if(DSS_HOST_TOOLS)
   gtest_discover_tests(dss_integrity_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endif()
 
-# The measured rates (docs/integrity.md): a Monte Carlo run of the pipeline, and a short one in ctest.
-add_executable(dss_integrity_rates integrity_rates.cpp)
-target_link_libraries(dss_integrity_rates PRIVATE dss_fix dss_real_sky dss_catalog_firmware dss_warnings)
+# The emulated tracker's misidentification fault through the firmware's fix engine, and the
+# integrity Monte Carlo of `dss montecarlo --figure integrity`.
+if(DSS_HOST_TOOLS)
+  add_executable(dss_integrity_tracker_tests test_misidentified_tracker.cpp test_fault_montecarlo.cpp)
+  target_link_libraries(dss_integrity_tracker_tests PRIVATE dss_firmware_app dss_emulators dss_real_sky dss_fault_montecarlo
+    GTest::gtest_main dss_warnings)
+  gtest_discover_tests(dss_integrity_tracker_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endif()

@@ -9,7 +9,8 @@ add_executable(dss_solve_tests
   test_solve_end_to_end.cpp
   test_solve_pipeline.cpp
   test_handwritten_log.cpp
-  test_solve_catalog.cpp)
+  test_solve_catalog.cpp
+  test_accuracy_defects.cpp)
 target_include_directories(dss_solve_tests PRIVATE ${PROJECT_SOURCE_DIR}/app)
 target_link_libraries(dss_solve_tests PRIVATE dss_host dss_catalog_host PkgConfig::ERFA GTest::gtest_main dss_warnings)
 target_compile_definitions(dss_solve_tests PRIVATE DSS_BINARY="$<TARGET_FILE:dss>"
