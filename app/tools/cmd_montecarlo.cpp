@@ -76,7 +76,10 @@ WorkEstimate montecarlo_work(const Options& o, int threads) {
     case 8: solves = 1.0 * sweep_steps(o) * sweep_images(o) * static_cast<double>(o.headings_deg.size()); break;
     case 9: solves = fig9_images(o); break;
     // About 1.5 ms a frame: the sky scan, then the pipeline with its test and exclusion.
-    case 0: return {static_cast<double>(o.faults.frames), "frames", o.faults.frames * 1.5e-3, 0.0};
+    case 0: {
+      const auto frames = static_cast<double>(o.faults.frames);
+      return {frames, "frames", frames * 1.5e-3, 0.0};
+    }
     default: solves = 2.0 * map_grid(o) * map_grid(o) * map_trials(o); break;
   }
   return {solves, "solves", solves * 0.3e-6 * o.max_stars / threads, 0.0};

@@ -12,6 +12,7 @@
 
 #include "catalog/catalog.hpp"
 #include "core/geodesy.hpp"
+#include "core/rotations.hpp"
 #include "erfa_log_generator.hpp"
 #include "run_tool.hpp"
 
@@ -29,7 +30,7 @@ test::GeneratedSite leap_site() {
   test::GeneratedSite s;
   s.lat_rad = -0.52;
   s.lon_rad = 2.7;
-  s.dut1_s = 0.38;  // UT1 - UTC at the log's first frame (before the leap)
+  s.dut1_s = -0.41;  // UT1 - UTC at the log's first frame (before the leap; +0.59 s after it)
   s.xp_arcsec = 0.1;
   s.yp_arcsec = 0.3;
   return s;
@@ -74,10 +75,10 @@ TEST(AccuracyDefects, SingleFramesAfterALeapSecond) {
   const auto run = test::run_dss("solve --config " + cfg + " --log " + log);
   ASSERT_EQ(run.lines.size(), 3u) << run.stderr_text;
   for (const auto& fix : run.lines) {
-    ASSERT_TRUE(fix["valid"].get<bool>()) << fix.dump();
+    ASSERT_TRUE(fix["valid"].get<bool>()) << fix.dump() << run.stderr_text << leap_log(site);
     EXPECT_LE(error_m(fix, site), 0.25) << fix.dump();
   }
-  EXPECT_NE(run.stderr_text.find("2 frames after it use dut1_s + the step"), std::string::npos) << run.stderr_text;
+  EXPECT_NE(run.stderr_text.find("crosses a leap second"), std::string::npos) << run.stderr_text;
 }
 
 namespace {
@@ -87,6 +88,9 @@ test::GeneratedSite noisy_site() {
   s.lat_rad = 0.71;
   s.lon_rad = -1.3;
   s.dut1_s = -0.2;
+  // The boresight 40 deg from the vertical: the field's normal matrix couples the vertical with
+  // the horizontal, where the unit-norm solve's covariance differs from eq. 25's.
+  s.c_sa = rotation_from_vector(Vec3(0.0, 40.0 * kRadPerDeg, 0.0));
   return s;
 }
 
@@ -206,11 +210,13 @@ TEST(AccuracyDefects, IdentificationAtTheApparentPlaceTiltedSixtyThreeDegreesInA
   opt.write_id = false;  // identification from q_si alone (the exact C_SI of the generator)
   std::string log;
   int frames = 0;
-  // The boresight 63 deg from the zenith (stars near 27 deg of elevation, 2' of refraction),
-  // four headings.
+  // The tracker mounted 55 deg off the inclinometer's axis about its y axis, the inclinometer
+  // tilted 8 deg about the same axis one way, then the other: the boresight 63 deg and 47 deg
+  // from the zenith (stars near 27 deg of elevation, 2' of refraction), two headings each.
+  site.c_sa = rotation_from_vector(Vec3(0.0, 55.0 * kRadPerDeg, 0.0));
   for (int k = 0; k < 4; ++k) {
-    const double b = 48.0 * kRadPerDeg;  // beta = gamma = 48 deg: a 63.4 deg tilt
-    const test::GeneratedFrame f{2023, 11, 2, 21, 40, 5.0 + k, 0.2 + 1.57 * k, b, b, 0};
+    const double beta = (k < 2 ? 8.0 : -8.0) * kRadPerDeg;
+    const test::GeneratedFrame f{2023, 11, 2, 21, 40, 5.0 + k, 0.2 + 1.57 * k, beta, 0.0, 0};
     double ra, dec;
     test::boresight_radec_deg(site, f, ra, dec);
     log += test::generate_log_line_from(site, f, catalog_near(ra, dec), opt) + "\n";
@@ -222,7 +228,7 @@ TEST(AccuracyDefects, IdentificationAtTheApparentPlaceTiltedSixtyThreeDegreesInA
   const auto run = test::run_dss("solve --config " + cfg + " --log " + log_path + " --identify-tolerance-arcsec 10");
   ASSERT_EQ(run.lines.size(), static_cast<std::size_t>(frames)) << run.stderr_text;
   for (const auto& fix : run.lines) {
-    ASSERT_TRUE(fix["valid"].get<bool>()) << fix.dump();
+    ASSERT_TRUE(fix["valid"].get<bool>()) << fix.dump() << log.substr(log.find("incl"), 80);
     EXPECT_EQ(fix["n_stars"].get<int>(), 10) << fix.dump();
     EXPECT_LE(error_m(fix, site), 1.0) << fix.dump();
   }
