@@ -14,7 +14,7 @@ else()
   target_link_libraries(dss_hal_fake PUBLIC dss_hal PRIVATE dss_warnings)
   # termios ttys, pseudo-terminals, TCP sockets, monotonic clock (host only).
   add_library(dss_hal_posix STATIC posix/fd_port.cpp posix/tty_port.cpp posix/pty_pair.cpp posix/tcp_port.cpp
-    posix/file_block_storage.cpp)
+    posix/file_block_storage.cpp posix/lockstep.cpp)
   target_link_libraries(dss_hal_posix PUBLIC dss_hal PRIVATE dss_warnings)
   # USB-serial bridges claimed directly (host only).
   add_subdirectory(libusb)

@@ -19,6 +19,7 @@ add_executable(dss
   cmd_decode.cpp
   cmd_demo.cpp
   cmd_hil.cpp
+  hil_lockstep.cpp
   cmd_input_fields.cpp
   cmd_montecarlo.cpp
   cmd_probe.cpp

@@ -8,6 +8,9 @@
 // unplugged and a stalled tracker for a while, bits flipped on the fix link, a corrupted command.
 // `--nmea FILE` enables the firmware's NMEA output (UART3 in QEMU, --nmea on the host build) and
 // saves its bytes (docs/nmea.md).
+// `--host` runs in lockstep (hil_lockstep.hpp): one simulated clock for the firmware and the
+// emulators, so the run is a pure function of its seed and options; `--real-time` keeps the wall
+// clock and TCP links (what QEMU always uses).
 #include <CLI/CLI.hpp>
 #include <fcntl.h>
 #include <signal.h>
@@ -38,6 +41,7 @@
 #include "protocol/nmea.hpp"
 #include "tools/fix_plot.hpp"
 #include "tools/fix_truth.hpp"
+#include "tools/hil_lockstep.hpp"
 #include "tools/interrupt.hpp"
 #include "tools/live_output.hpp"
 #include "tools/shared_options.hpp"
@@ -50,7 +54,8 @@ namespace dss::tools {
 namespace {
 
 struct HilOptions {
-  bool host = false;
+  bool host = false, real_time = false;
+  std::uint64_t step_us = 1000;
   std::string elf, firmware_host, raw_path, truth_path, storage, nmea_path, board;
   int frames = 60;
   double timeout_s = 0.0;
@@ -85,7 +90,8 @@ std::string self_dir() {
   return dir_of(buf);
 }
 
-pid_t spawn(const std::vector<std::string>& args) {
+// pass_fd >= 0 becomes the child's fd 3 (the lockstep socket).
+pid_t spawn(const std::vector<std::string>& args, int pass_fd = -1) {
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
@@ -93,6 +99,7 @@ pid_t spawn(const std::vector<std::string>& args) {
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  if (pass_fd >= 0) posix_spawn_file_actions_adddup2(&fa, pass_fd, 3);
   const int rc = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
   return rc == 0 ? pid : -1;
@@ -112,7 +119,7 @@ void stop_child(pid_t pid) {
 
 class CommandSender {
  public:
-  explicit CommandSender(hal::posix::TcpServerPort& port) : port_(port) {}
+  explicit CommandSender(hal::ISerialPort& port) : port_(port) {}
   void send(std::uint8_t id, const std::uint8_t* payload, std::size_t n, int flip_bit = -1) {
     std::uint8_t wire[protocol::kMaxWireSize];
     const std::size_t k = protocol::encode_frame(id, seq_++, payload, n, wire, sizeof wire);
@@ -126,7 +133,7 @@ class CommandSender {
   }
 
  private:
-  hal::posix::TcpServerPort& port_;
+  hal::ISerialPort& port_;
   std::uint16_t seq_ = 0;
   std::vector<std::uint8_t> pending_;
 };
@@ -139,7 +146,11 @@ int run_hil(int argc, char** argv) {
                "a terminal, JSON lines otherwise)."};
   app.name("dss hil");
   HilOptions o;
-  app.add_flag("--host", o.host, "run the host build (dss-firmware-host) instead of QEMU");
+  app.add_flag("--host", o.host, "run the host build (dss-firmware-host) instead of QEMU, in lockstep");
+  app.add_flag("--real-time", o.real_time, "--host: run on the wall clock over TCP links instead of in lockstep")
+      ->needs("--host");
+  app.add_option("--step-us", o.step_us, "--host lockstep: simulated time per firmware step")
+      ->check(CLI::Range(100, 20000));
   app.add_option("--elf", o.elf, "firmware image (default: build/cortex-m7/bin/dss-firmware.elf)");
   app.add_option("--firmware-host", o.firmware_host, "host build (default: beside this dss)");
   app.add_option("--frames", o.frames, "stop after this many FIX frames")->check(CLI::Range(1, 1000000));
@@ -241,13 +252,26 @@ int run_hil(int argc, char** argv) {
     std::fprintf(stderr, "dss hil: --nmea: NMEA 0183 is a terrestrial format, refused on %s\n", o.body.c_str());
     return 2;
   }
+  const bool lockstep = o.host && !o.real_time;
   hal::posix::TcpServerPort link, tracker_port, incl_port, nmea_port;
-  if (link.listen(0) != hal::IoStatus::kOk || tracker_port.listen(0) != hal::IoStatus::kOk ||
-      incl_port.listen(0) != hal::IoStatus::kOk || (want_nmea && nmea_port.listen(0) != hal::IoStatus::kOk)) {
+  if (!lockstep && (link.listen(0) != hal::IoStatus::kOk || tracker_port.listen(0) != hal::IoStatus::kOk ||
+                    incl_port.listen(0) != hal::IoStatus::kOk ||
+                    (want_nmea && nmea_port.listen(0) != hal::IoStatus::kOk))) {
     std::fprintf(stderr, "dss hil: cannot listen on 127.0.0.1\n");
     return 1;
   }
-  hal::SerialPortAdapter<hal::posix::TcpServerPort> tracker_if(tracker_port), incl_if(incl_port);
+  HilLockstep lock(o.step_us);
+  if (lockstep && !lock.open()) {
+    std::fprintf(stderr, "dss hil: cannot create the lockstep socket\n");
+    return 1;
+  }
+  using hal::posix::kLockInclinometer, hal::posix::kLockLink, hal::posix::kLockNmea, hal::posix::kLockTracker;
+  hal::SerialPortAdapter<hal::posix::TcpServerPort> tracker_tcp(tracker_port), incl_tcp(incl_port), link_tcp(link),
+      nmea_tcp(nmea_port);
+  hal::ISerialPort& tracker_if = lockstep ? lock.port(kLockTracker) : tracker_tcp;
+  hal::ISerialPort& incl_if = lockstep ? lock.port(kLockInclinometer) : incl_tcp;
+  hal::ISerialPort& link_if = lockstep ? lock.port(kLockLink) : link_tcp;
+  hal::ISerialPort& nmea_if = lockstep ? lock.port(kLockNmea) : nmea_tcp;
   emu::FaultConfig tf, inf;
   tf.drop_byte = o.tracker_drop;
   tf.flip_byte = o.tracker_flip;
@@ -257,8 +281,8 @@ int run_hil(int argc, char** argv) {
   inf.seed = o.seed * 3 + 2;
   emu::Runner tracker_run(tracker_dev, tracker_if, tf);
   emu::Runner incl_run(tilt_dev, incl_if, inf);
-  tracker_run.hang_up = [&] { tracker_port.drop_client(); };
-  incl_run.hang_up = [&] { incl_port.drop_client(); };
+  tracker_run.hang_up = [&] { lockstep ? lock.hang_up(kLockTracker) : tracker_port.drop_client(); };
+  incl_run.hang_up = [&] { lockstep ? lock.hang_up(kLockInclinometer) : incl_port.drop_client(); };
 
   std::string tmpdir;
   if (o.storage.empty()) {
@@ -275,9 +299,13 @@ int run_hil(int argc, char** argv) {
   auto tcp = [](std::uint16_t p) { return "tcp:127.0.0.1:" + std::to_string(p); };
   if (o.host) {
     if (o.firmware_host.empty()) o.firmware_host = bin + "/dss-firmware-host";
-    cmd = {o.firmware_host, "--tracker", tcp(tracker_port.port()), "--inclinometer", tcp(incl_port.port()),
-           "--link", tcp(link.port()), "--storage", o.storage};
-    if (want_nmea) cmd.insert(cmd.end(), {"--nmea", tcp(nmea_port.port())});
+    if (lockstep) {
+      cmd = {o.firmware_host, "--lockstep-fd", "3", "--storage", o.storage};
+    } else {
+      cmd = {o.firmware_host, "--tracker", tcp(tracker_port.port()), "--inclinometer", tcp(incl_port.port()),
+             "--link", tcp(link.port()), "--storage", o.storage};
+      if (want_nmea) cmd.insert(cmd.end(), {"--nmea", tcp(nmea_port.port())});
+    }
   } else {
     if (o.elf.empty()) o.elf = bin + "/../../cortex-m7/bin/dss-firmware.elf";
     if (::access(o.elf.c_str(), R_OK) != 0) {
@@ -298,13 +326,14 @@ int run_hil(int argc, char** argv) {
   // Ctrl-C ends the run with its summary and plot (the firmware, in the same process group,
   // is stopped by it too).
   catch_interrupts();
-  const pid_t child = spawn(cmd);
+  const pid_t child = spawn(cmd, lockstep ? lock.firmware_fd() : -1);
+  lock.firmware_started();
   if (child <= 0) {
     std::fprintf(stderr, "dss hil: cannot start %s\n", cmd[0].c_str());
     return 1;
   }
   std::fprintf(stderr, "dss hil: %s firmware, site lat %.6f lon %.6f deg, heading %.1f deg, %d stars, "
-               "sigma %.1f\"/%.1f\"\n", o.host ? "host" : "QEMU", o.lat_deg, o.lon_deg, o.heading_deg,
+               "sigma %.1f\"/%.1f\"\n", !o.host ? "QEMU" : lockstep ? "host (lockstep)" : "host (real time)", o.lat_deg, o.lon_deg, o.heading_deg,
                o.stars, o.sigma_star_arcsec, o.sigma_incl_arcsec);
 
   std::FILE* raw = o.raw_path.empty() ? nullptr : std::fopen(o.raw_path.c_str(), "wb");
@@ -330,7 +359,9 @@ int run_hil(int argc, char** argv) {
   // somewhere, e.g. in QEMU's chardev before the firmware ran) sends SET_TIME again.
   constexpr std::uint64_t kTimeSyncMaxRoundTripUs = 50'000;
   constexpr int kTimeSyncMaxTries = 10;
-  const hal::posix::PosixClock clock;
+  const hal::posix::PosixClock wall_clock;
+  // Lockstep: the simulated clock; every time below (fault schedule, timeouts, SET_TIME) is on it.
+  const auto clock_now_us = [&] { return lockstep ? lock.now_us() : wall_clock.now_us(); };
   bool firmware_heard = false, time_again = false;
   int time_tries = 0;
   std::uint64_t time_sent_us = 0;
@@ -339,7 +370,7 @@ int run_hil(int argc, char** argv) {
         nlohmann::ordered_json j = line;
         firmware_heard = true;
         if (j["type"] == "ack" && j["command"] == protocol::kCmdSetTime && time_sent_us != 0) {
-          const std::uint64_t rtt_us = clock.now_us() - time_sent_us;
+          const std::uint64_t rtt_us = clock_now_us() - time_sent_us;
           time_again = rtt_us > kTimeSyncMaxRoundTripUs && time_tries < kTimeSyncMaxTries;
           char msg[80];
           std::snprintf(msg, sizeof msg, "SET_TIME acknowledged after %.1f ms%s",
@@ -360,8 +391,8 @@ int run_hil(int argc, char** argv) {
         out.error("fix link, byte " + std::to_string(offset) + ": " + what);
       });
 
-  CommandSender commands(link);
-  const std::uint64_t t_start = clock.now_us();
+  CommandSender commands(link_if);
+  const std::uint64_t t_start = clock_now_us();
   const double timeout_s = o.timeout_s > 0 ? o.timeout_s : 30.0 + 1.5 * o.frames;
   bool configured = false, corrupted = false;
   int asks = 0;
@@ -375,7 +406,7 @@ int run_hil(int argc, char** argv) {
       rc = 130;  // the shell's status for a run ended by SIGINT
       break;
     }
-    const std::uint64_t now = clock.now_us();
+    const std::uint64_t now = clock_now_us();
     const double t_s = static_cast<double>(now - t_start) * 1e-6;
     if (t_s > timeout_s) {
       out.error("timeout after " + std::to_string(static_cast<long>(t_s)) + " s with " +
@@ -397,14 +428,14 @@ int run_hil(int argc, char** argv) {
     if (!tracker_stalled) tracker_run.step(now);  // stalled: requests wait, replies come late
     if (incl_unplugged) {
       std::uint8_t sink[256];
-      while (incl_port.read(sink).count > 0) {  // an unplugged unit hears nothing, says nothing
+      while (incl_if.read(sink).count > 0) {  // an unplugged unit hears nothing, says nothing
       }
     } else {
       incl_run.step(now);
     }
     std::uint8_t buf[1024];
     for (;;) {
-      const hal::IoResult r = link.read(buf);
+      const hal::IoResult r = link_if.read(buf);
       if (!r.ok() || r.count == 0) break;
       if (raw) std::fwrite(buf, 1, r.count, raw);
       if (o.link_flip > 0) {
@@ -414,13 +445,13 @@ int run_hil(int argc, char** argv) {
       decoder.push(buf, r.count);
     }
     for (;;) {
-      const hal::IoResult r = want_nmea ? nmea_port.read(buf) : hal::IoResult{};
+      const hal::IoResult r = nmea_if.read(buf);
       if (!r.ok() || r.count == 0) break;
-      std::fwrite(buf, 1, r.count, nmea);
+      if (nmea) std::fwrite(buf, 1, r.count, nmea);
     }
     // Configured once the firmware has spoken (its first STATUS): bytes sent before it runs wait
     // in QEMU's chardev, and a SET_TIME read late would set its clock late by that wait.
-    if (!configured && link.has_client() && firmware_heard) {
+    if (!configured && (lockstep || link.has_client()) && firmware_heard) {
       configured = true;
       std::uint8_t p[protocol::kMaxPayload];
       // The tracker's UTC now (its clock starts at t0 with its first byte, or here).
@@ -470,9 +501,17 @@ int run_hil(int argc, char** argv) {
       commands.send(protocol::kCmdGetSettings, nullptr, 0);
     }
     commands.flush();
-    ::usleep(200);
+    if (!lockstep) {
+      ::usleep(200);
+    } else if (const auto step = lock.step(); step != hal::posix::LockstepStatus::kOk) {
+      out.error(step == hal::posix::LockstepStatus::kTimeout ? "the firmware did not finish a step (hung)"
+                                                           : "the lockstep link to the firmware failed");
+      rc = 1;
+      break;
+    }
   }
   out.freeze();  // QEMU says it was stopped
+  lock.close();  // lockstep: the firmware sees the end of the run and exits
   stop_child(child);
   decoder.finish();  // a frame cut by the stop is reported, not dropped unseen
   if (raw) std::fclose(raw);

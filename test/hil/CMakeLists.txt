@@ -15,11 +15,22 @@ if(DSS_QEMU_SYSTEM_ARM AND EXISTS ${DSS_TEST_PYTHON} AND TARGET dss)
     COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py $<TARGET_FILE:dss> nominal)
   add_test(NAME hil.faults_in_qemu
     COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py $<TARGET_FILE:dss> faults)
-  add_test(NAME hil.nominal_host_build
-    COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py $<TARGET_FILE:dss> nominal --host)
-  set_tests_properties(hil.nominal_in_qemu hil.faults_in_qemu hil.nominal_host_build PROPERTIES
+  set_tests_properties(hil.nominal_in_qemu hil.faults_in_qemu PROPERTIES
     TIMEOUT 300 LABELS "firmware;hil" PASS_REGULAR_EXPRESSION "hil [a-z]+: passed"
     RUN_SERIAL TRUE)  # real-time links: a parallel test would starve QEMU
+endif()
+
+# The host build in lockstep with the emulators (docs/hil.md): a pure function of its seed, so
+# these need no RUN_SERIAL; the lockstep test loads every core on purpose.
+if(EXISTS ${DSS_TEST_PYTHON} AND TARGET dss AND TARGET dss-firmware-host)
+  add_test(NAME hil.nominal_host_build
+    COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py $<TARGET_FILE:dss> nominal --host)
+  set_tests_properties(hil.nominal_host_build PROPERTIES
+    TIMEOUT 120 LABELS "firmware;hil" PASS_REGULAR_EXPRESSION "hil [a-z]+: passed")
+  add_test(NAME hil.lockstep_is_deterministic
+    COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lockstep_test.py $<TARGET_FILE:dss>)
+  set_tests_properties(hil.lockstep_is_deterministic PROPERTIES
+    TIMEOUT 120 LABELS "firmware;hil" PASS_REGULAR_EXPRESSION "lockstep: passed")
 endif()
 
 # The watchdog resets a hung firmware (the fault-hook test image, board option hang_at_s), which

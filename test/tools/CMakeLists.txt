@@ -6,12 +6,15 @@ gtest_discover_tests(dss_tools_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit
 
 set(DSS_TEST_PYTHON /usr/bin/python3)
 if(EXISTS ${DSS_TEST_PYTHON} AND TARGET dss AND TARGET dss-firmware-host)
-  # The host build of the firmware in the loop: real-time links, so alone.
+  # The host build of the firmware in the loop, in lockstep (docs/hil.md): load changes nothing.
   add_test(NAME tools.live_table_hil
     COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/live_output_test.py $<TARGET_FILE:dss> hil)
+  set_tests_properties(tools.live_table_hil PROPERTIES
+    TIMEOUT 300 LABELS "hil" PASS_REGULAR_EXPRESSION "live output [a-z]+: passed")
+  # dss decode --follow against a file written on a wall-clock schedule: alone.
   add_test(NAME tools.decode_follow
     COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/live_output_test.py $<TARGET_FILE:dss> follow)
-  set_tests_properties(tools.live_table_hil tools.decode_follow PROPERTIES
+  set_tests_properties(tools.decode_follow PROPERTIES
     TIMEOUT 300 LABELS "hil" PASS_REGULAR_EXPRESSION "live output [a-z]+: passed" RUN_SERIAL TRUE)
 endif()
 if(EXISTS ${DSS_TEST_PYTHON})
