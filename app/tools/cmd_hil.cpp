@@ -75,7 +75,27 @@ struct HilOptions {
   double tracker_drop = 0, tracker_flip = 0, incl_drop = 0, incl_flip = 0, link_flip = 0;
   double unplug_incl_at_s = -1, unplug_s = 5, stall_tracker_at_s = -1, stall_s = 3;
   double corrupt_command_at_s = -1;
+  double fault_rate = 0;  // every emulator fault at once (scripts/soak)
 };
+
+// --fault-rate R: every fault of both emulators' wires on at once, R per reply or request and
+// R/100 per byte (a reply carries tens to hundreds of bytes), added to the per-byte options.
+void enable_every_fault(emu::FaultConfig& f, double rate, bool tracker) {
+  if (rate <= 0) return;
+  f.drop_byte += rate / 100;
+  f.flip_byte += rate / 100;
+  f.truncate_reply = f.garbage_reply = f.noise_prefix = f.stall_reply = rate;
+  f.ignore_request = f.disconnect_reply = rate;
+  if (tracker) f.nak_reply = rate;
+}
+
+nlohmann::ordered_json fault_counters_json(const emu::FaultCounters& c) {
+  return {{"bytes_dropped", c.bytes_dropped},   {"bytes_flipped", c.bytes_flipped},
+          {"replies_truncated", c.replies_truncated}, {"garbage_bursts", c.garbage_bursts},
+          {"noise_prefixes", c.noise_prefixes}, {"stalls", c.stalls},
+          {"requests_ignored", c.requests_ignored}, {"naks", c.naks},
+          {"disconnects", c.disconnects}};
+}
 
 std::string dir_of(const std::string& p) {
   const auto slash = p.rfind('/');
@@ -192,6 +212,9 @@ int run_hil(int argc, char** argv) {
   app.add_option("--stall-s", o.stall_s, "for this long")->check(CLI::Range(0.0, 600.0));
   app.add_option("--corrupt-command-at-s", o.corrupt_command_at_s,
                  "send a SET_CALIBRATION with a flipped bit at this time, then GET_SETTINGS");
+  app.add_option("--fault-rate", o.fault_rate,
+                 "every emulator fault at once: this probability per reply/request, 1/100 of it per byte")
+      ->check(CLI::Range(0.0, 0.1));
   app.get_formatter()->column_width(36);
   CLI11_PARSE(app, argc, argv);
   std::string error;
@@ -279,6 +302,8 @@ int run_hil(int argc, char** argv) {
   inf.drop_byte = o.incl_drop;
   inf.flip_byte = o.incl_flip;
   inf.seed = o.seed * 3 + 2;
+  enable_every_fault(tf, o.fault_rate, true);
+  enable_every_fault(inf, o.fault_rate, false);
   emu::Runner tracker_run(tracker_dev, tracker_if, tf);
   emu::Runner incl_run(tilt_dev, incl_if, inf);
   tracker_run.hang_up = [&] { lockstep ? lock.hang_up(kLockTracker) : tracker_port.drop_client(); };
@@ -528,6 +553,12 @@ int run_hil(int argc, char** argv) {
                static_cast<unsigned long long>(decoder.bad_frames()), tracker_run.faults().bytes_dropped,
                tracker_run.faults().bytes_flipped, incl_run.faults().bytes_dropped,
                incl_run.faults().bytes_flipped);
+  if (o.fault_rate > 0)  // every injected fault, for the soak's accounting (scripts/soak)
+    std::fprintf(stderr, "dss hil: injected %s\n",
+                 nlohmann::ordered_json{{"tracker", fault_counters_json(tracker_run.faults())},
+                                        {"inclinometer", fault_counters_json(incl_run.faults())}}
+                     .dump()
+                     .c_str());
   if (std::string why; plot.wanted() && !plot.write(truth, summary.text(), why)) {
     std::fprintf(stderr, "dss hil: %s\n", why.c_str());
     return 1;
