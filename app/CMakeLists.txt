@@ -3,7 +3,7 @@ add_subdirectory(protocol)
 add_subdirectory(settings)
 
 # The application core of the firmware (fix engine): firmware path, the same on every target.
-add_library(dss_firmware_app STATIC firmware/fix_engine.cpp)
+add_library(dss_firmware_app STATIC firmware/assert_trap.cpp firmware/fix_engine.cpp)
 target_include_directories(dss_firmware_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dss_firmware_app PUBLIC dss_core dss_astro dss_fix dss_catalog_firmware dss_drivers
   dss_protocol dss_settings PRIVATE dss_warnings dss_firmware_codegen)

@@ -7,7 +7,7 @@ add_library(dss_drivers STATIC
   st16rt/st16rt_result.cpp
   tufftilt/d801_parser.cpp)
 target_include_directories(dss_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dss_drivers PUBLIC dss_hal PRIVATE dss_warnings dss_firmware_codegen)
+target_link_libraries(dss_drivers PUBLIC dss_hal dss_assert PRIVATE dss_warnings dss_firmware_codegen)
 
 if(DSS_TARGET_MCU)
   add_library(dss_drivers_mcu_check STATIC mcu_instantiation.cpp)

@@ -3,6 +3,11 @@
 add_library(dss_defaults INTERFACE)
 target_include_directories(dss_defaults INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
+# DSS_ASSERT (core/dss_assert.hpp): the firmware path's invariant checks, on in every build.
+add_library(dss_assert STATIC core/dss_assert.cpp)
+target_include_directories(dss_assert PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dss_assert PRIVATE dss_warnings dss_firmware_codegen)
+
 # The allocation-free core (firmware path): fixed-size Eigen, no I/O, no heap, no exceptions.
 add_library(dss_core STATIC
   core/checked_inverse.cpp
@@ -16,7 +21,7 @@ add_library(dss_core STATIC
   core/star_batch.cpp
 )
 target_include_directories(dss_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dss_core PUBLIC dss_defaults Eigen3::Eigen dss_eigen_config PRIVATE dss_warnings dss_firmware_codegen)
+target_link_libraries(dss_core PUBLIC dss_assert dss_defaults Eigen3::Eigen dss_eigen_config PRIVATE dss_warnings dss_firmware_codegen)
 
 # Host-only simulation helpers (random scenes for tests, demos and Monte Carlo).
 if(NOT DSS_TARGET_MCU)

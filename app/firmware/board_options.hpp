@@ -7,6 +7,7 @@
 //   hang_at_s=N         fault-hook test image only (dss-firmware-faults.elf): the superloop stops
 //                       N s after boot, for the watchdog to reset the board
 //   smash_stack_at_s=N  fault-hook test image only: overwrites the stack guard band N s after boot
+//   assert_at_s=N       fault-hook test image only: a DSS_ASSERT fails in the superloop N s after boot
 // Unknown words are ignored. Parsing is allocation-free into fixed buffers.
 #include <cstddef>
 #include <cstdint>
@@ -19,6 +20,7 @@ struct BoardOptions {
   std::uint32_t chunk_delay_us = 0;
   std::uint32_t hang_at_s = 0;
   std::uint32_t smash_stack_at_s = 0;
+  std::uint32_t assert_at_s = 0;
 };
 
 // A decimal of 1 to 7 digits into `out`; anything else leaves it unchanged.
@@ -63,6 +65,8 @@ inline void parse_board_options(const char* cmdline, BoardOptions& o) {
       parse_u32(h, vlen, o.hang_at_s);
     } else if (const char* g = key_is("smash_stack_at_s=", vlen)) {
       parse_u32(g, vlen, o.smash_stack_at_s);
+    } else if (const char* a = key_is("assert_at_s=", vlen)) {
+      parse_u32(a, vlen, o.assert_at_s);
     }
   }
 }

@@ -1,8 +1,11 @@
 #include "firmware/fix_engine.hpp"
 
+#include "core/dss_assert.hpp"
+
 #include <cmath>
 
 #include "catalog/catalog.hpp"
+#include "core/dss_assert.hpp"
 
 namespace dss::firmware {
 
@@ -113,6 +116,7 @@ void FixEngine::feed(const st16rt::TrackerResult& tracker, const InclinometerSam
   reading.temp_c = incl.temp_c;
   if (pipeline_.begin_frame(astro::UtcTime{tracker.t_exposure_us, false}, reading).integrity ==
       fix::Integrity::kOk) {
+    DSS_ASSERT(tracker.n_stars <= tracker.stars.size(), tracker.n_stars);  // the decoder's bound
     for (std::size_t i = 0; i < tracker.n_stars; ++i) {
       catalog::CatalogEntry e;
       if (!catalog::find_by_id(tracker.stars[i].id, e)) {

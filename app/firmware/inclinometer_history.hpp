@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 
+#include "core/dss_assert.hpp"
 #include "firmware/fix_engine.hpp"
 
 namespace dss::firmware {
@@ -13,6 +14,7 @@ class InclinometerHistory {
   static constexpr int kCapacity = 32;  // 6.4 s at the driver's 5 Hz
 
   void push(const InclinometerSample& s) {
+    DSS_ASSERT(head_ >= 0 && head_ < kCapacity, head_);
     ring_[static_cast<std::size_t>(head_)] = s;
     head_ = (head_ + 1) % kCapacity;
     if (count_ < kCapacity) ++count_;
@@ -31,6 +33,7 @@ class InclinometerHistory {
         best_i = k;
       }
     }
+    DSS_ASSERT(best_i >= 0 && best_i < count_, best_i);  // every gap is below UINT64_MAX
     out = ring_[static_cast<std::size_t>(best_i)];
     gap_us = best;
     return true;

@@ -1,6 +1,7 @@
 // dss-firmware.elf: the superloop on QEMU's mps2-an500. UART0 = fix/command link, UART1 = ST-16RT,
 // UART2 = Tuff Tilt, UART3 = NMEA 0183 output (docs/nmea.md); TIMER0 = the monotonic clock; settings in a host file through semihosting.
-// Runs until the board is reset or powered off (QEMU killed).
+// Runs until the board is reset or powered off (QEMU killed). A failed DSS_ASSERT puts the
+// superloop in its safe state and stops feeding the watchdog, which resets the board.
 #include <cstdint>
 
 #include "firmware/board_options.hpp"
@@ -37,10 +38,21 @@ constexpr std::uint32_t kWatchdogTimeoutMs = 4000;
 mcu::CmsdkWatchdog g_watchdog;
 void watchdog_kick() { g_watchdog.kick(); }
 
+#if defined(DSS_FAULT_HOOKS)
+// Test image only: from assert_at_s on, an invariant of the step fails, as a corrupted state
+// would make one fail (the value latched is the option's).
+void fault_hook() {
+  DSS_ASSERT(g_options.assert_at_s == 0 || clock_us() < 1'000'000ull * g_options.assert_at_s, g_options.assert_at_s);
+}
+#endif
+
 firmware::SuperloopConfig loop_config() {
   firmware::SuperloopConfig c;
   c.stack_free_bytes = &stack_free;
   c.watchdog_kick = &watchdog_kick;
+#if defined(DSS_FAULT_HOOKS)
+  c.fault_hook = &fault_hook;
+#endif
   return c;
 }
 

@@ -7,12 +7,18 @@
 //     configured gap), motion check (hold or flag), FixEngine -> FIX frame;
 //   command link: bytes -> frames -> range-checked commands -> stored -> ACK / NAK;
 //   STATUS at 1 Hz; drain the transmit queue; kick the watchdog.
+// A failed DSS_ASSERT in a step (assert_trap.hpp) ends that step and puts the loop in its safe
+// state for good: no sensor is polled and no fix is sent, the command link still answers, STATUS
+// (flag "faulted") and FAULT say where it failed, and the watchdog is no longer fed, so it resets
+// the board (docs/faults.md). The host build has no watchdog and stays in the safe state.
 // With an NMEA port attached and NMEA enabled, every n-th FIX also becomes NMEA sentences
 // (docs/nmea.md) on that port, through a queue of its own: a full queue drops whole sentences.
 // Nothing blocks: every read and write takes what is there, each bounded per step.
 #include <cstdint>
 #include <span>
 
+#include "core/dss_assert.hpp"
+#include "firmware/assert_trap.hpp"
 #include "firmware/fix_engine.hpp"
 #include "firmware/health.hpp"
 #include "firmware/inclinometer_history.hpp"
@@ -35,15 +41,22 @@ namespace dss::firmware {
 struct SuperloopConfig {
   st16rt::St16Config tracker{};
   tufftilt::D801Config inclinometer{};
-  std::uint64_t status_period_us = 1'000'000;
-  std::uint64_t tracker_silent_us = 1'500'000;  // no result for this long: stale
+  std::uint64_t status_period_us = 1'000'000;  // STATUS at 1 Hz (PROTOCOL.md)
+  // No result for this long: stale. Three tracker polls at 2 Hz; five inclinometer readings at 5 Hz.
+  std::uint64_t tracker_silent_us = 1'500'000;
   std::uint64_t incl_silent_us = 1'000'000;
-  std::uint64_t max_usable_gap_us = 2'000'000;  // beyond: the fix is not computed (invalid, stale)
+  // Beyond this gap to the nearest inclinometer sample the fix is not computed (invalid, stale):
+  // the inclinometer history (6.4 s) would pair a frame with a reading of another attitude.
+  std::uint64_t max_usable_gap_us = 2'000'000;
+  // Bytes moved per step: a step takes ~0.2-1 ms, and 115200 baud is 11.5 bytes per ms, so 128 in
+  // and 256 out keep ahead of the fix link without letting one step run long; NMEA at 9600 baud
+  // needs ~1 byte per ms.
   std::size_t link_rx_bytes_per_step = 128;
   std::size_t link_tx_bytes_per_step = 256;
   std::size_t nmea_tx_bytes_per_step = 64;
   std::uint32_t (*stack_free_bytes)() = nullptr;  // start-up's painted-stack probe (MCU)
   void (*watchdog_kick)() = nullptr;
+  void (*fault_hook)() = nullptr;  // test image only: runs inside the step's assert trap
 };
 
 struct SuperloopCounters {
@@ -75,6 +88,7 @@ class Superloop {
 
   // Loads the stored settings (or the defaults) and configures everything from them.
   void start() {
+    AssertTrap::install();
     const settings::LoadReport rep = store_.load(settings_);
     from_storage_ = rep.source != settings::LoadSource::kDefaults;
     slot_recovered_ = rep.corrupt_slots > 0 && from_storage_;
@@ -88,17 +102,11 @@ class Superloop {
 
   void step() {
     const std::uint64_t now = clock_.now_us();
-    poll_inclinometer(now);
-    poll_tracker(now);
-    poll_link(now);
-    if (now >= next_status_us_) {
-      send_status(now);
-      next_status_us_ += cfg_.status_period_us;
-      if (next_status_us_ <= now) next_status_us_ = now + cfg_.status_period_us;
-    }
+    if (!faulted_ && !AssertTrap::run([this, now] { work(now); })) enter_safe_state(now);
+    if (faulted_) safe_work(now);
     tx_.drain(link_, cfg_.link_tx_bytes_per_step);
     if (nmea_port_) nmea_tx_.drain(*nmea_port_, cfg_.nmea_tx_bytes_per_step);
-    if (cfg_.watchdog_kick) cfg_.watchdog_kick();
+    if (cfg_.watchdog_kick && !faulted_) cfg_.watchdog_kick();
     const std::uint64_t took = clock_.now_us() - now;
     if (took > counters_.loop_max_us) counters_.loop_max_us = static_cast<std::uint32_t>(took);
     ++counters_.loop_count;
@@ -108,6 +116,7 @@ class Superloop {
   const SuperloopCounters& counters() const { return counters_; }
   const FixEngine& engine() const { return engine_; }
   bool tx_idle() const { return tx_.size() == 0; }
+  bool faulted() const { return faulted_; }
 
  private:
   static constexpr std::uint64_t kInclLatencyUs = 50'000;  // a reply line at 9600 baud
@@ -117,6 +126,43 @@ class Superloop {
   // stamp is, and the arrival time is the better tag.
   static constexpr std::int64_t kStampMaxAgeUs = 2'000'000;
   static constexpr std::int64_t kStampMaxLeadUs = 200'000;
+
+  void work(std::uint64_t now) {
+    if (cfg_.fault_hook) cfg_.fault_hook();
+    poll_inclinometer(now);
+    poll_tracker(now);
+    poll_link(now);
+    status_if_due(now);
+  }
+
+  // The safe state: commands still answered, STATUS and FAULT at 1 Hz, nothing else.
+  void safe_work(std::uint64_t now) {
+    poll_link(now);
+    status_if_due(now);
+  }
+
+  void enter_safe_state(std::uint64_t now) {
+    faulted_ = true;
+    fault_uptime_ms_ = static_cast<std::uint32_t>(now / 1000u);
+    engine_.reset_pool();
+    note_error(protocol::ErrorSource::kAssert, 0);
+    send_fault();
+  }
+
+  void status_if_due(std::uint64_t now) {
+    if (now < next_status_us_) return;
+    send_status(now);
+    if (faulted_) send_fault();
+    next_status_us_ += cfg_.status_period_us;
+    if (next_status_us_ <= now) next_status_us_ = now + cfg_.status_period_us;
+  }
+
+  void send_fault() {
+    const AssertRecord& a = AssertTrap::record();
+    protocol::FaultMessage m{a.count, a.file_id, a.line, a.value, fault_uptime_ms_};
+    std::uint8_t p[protocol::kFaultPayloadSize];
+    send_frame(protocol::kMsgFault, p, protocol::encode_fault(m, p, sizeof p));
+  }
 
   void apply_settings() {
     engine_.configure(settings_);
@@ -244,6 +290,7 @@ class Superloop {
   }
 
   bool send_frame(std::uint8_t id, const std::uint8_t* payload, std::size_t n) {
+    DSS_ASSERT(n > 0 && n <= protocol::kMaxPayload, n);  // every encoder fits its buffer
     std::uint8_t wire[protocol::kMaxWireSize];
     const std::size_t k = protocol::encode_frame(id, tx_seq_, payload, n, wire, sizeof wire);
     if (k == 0 || !tx_.push(wire, k)) {
@@ -360,7 +407,13 @@ class Superloop {
     if (motion_.moving(now)) flags |= kStatusMoving;
     if (motion_.settling(now)) flags |= kStatusSettling;
     if (slot_recovered_) flags |= kStatusSlotRecovered;
+    if (faulted_) flags |= kStatusFaulted;
     s.flags = flags;
+    const AssertRecord& a = AssertTrap::record();
+    s.assert_count = a.count;
+    s.assert_file_id = a.file_id;
+    s.assert_line = a.line;
+    s.assert_value = a.value;
     s.last_error_source = last_error_source_;
     s.last_error_code = last_error_code_;
     s.last_error_uptime_ms = last_error_ms_;
@@ -406,14 +459,22 @@ class Superloop {
   InclinometerHistory history_;
   MotionDetector motion_;
   protocol::FrameReceiver rx_;
-  TxQueue<2048> tx_;
+  // Room for a SETTINGS reply, a STATUS, a FIX and its INTEGRITY and the ACKs of a burst of
+  // commands queued in one step, while the UART drains 11.5 bytes per ms.
+  static constexpr std::size_t kLinkTxQueueBytes = 2048;
+  static_assert(kLinkTxQueueBytes >= 4 * protocol::kMaxWireSize, "a settings reply and a fix with room to spare");
+  TxQueue<kLinkTxQueueBytes> tx_;
   NmeaPort* nmea_port_ = nullptr;
-  TxQueue<1024> nmea_tx_;  // three fixes of all four sentences
+  static constexpr std::size_t kNmeaTxQueueBytes = 1024;  // three fixes of all four sentences
+  static_assert(kNmeaTxQueueBytes >= 3 * 4 * protocol::nmea::kMaxSentenceChars, "three fixes of all four sentences");
+  TxQueue<kNmeaTxQueueBytes> nmea_tx_;
   std::uint32_t nmea_fix_count_ = 0;
   std::uint16_t tx_seq_ = 0;
   SuperloopCounters counters_;
   std::uint64_t next_status_us_ = 0;
   bool time_set_ = false;
+  bool faulted_ = false;  // a DSS_ASSERT failed: the safe state until the board resets
+  std::uint32_t fault_uptime_ms_ = 0;
   std::int64_t utc_offset_us_ = 0;
   bool from_storage_ = false, storage_fault_ = false, slot_recovered_ = false;
   bool tracker_seen_ = false, incl_seen_ = false;

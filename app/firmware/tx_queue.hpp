@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <span>
 
+#include "core/dss_assert.hpp"
 #include "hal/serial_port.hpp"
 
 namespace dss::firmware {
@@ -14,6 +15,7 @@ template <std::size_t Capacity>
 class TxQueue {
  public:
   bool push(const std::uint8_t* data, std::size_t n) {
+    DSS_ASSERT(size_ <= Capacity && head_ < Capacity, size_);
     if (n > Capacity - size_) return false;
     for (std::size_t i = 0; i < n; ++i) buf_[(head_ + size_ + i) % Capacity] = data[i];
     size_ += n;

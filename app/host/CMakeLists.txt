@@ -13,6 +13,22 @@ add_library(dss_host STATIC
 target_include_directories(dss_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(dss_host PUBLIC dss_core dss_astro dss_fix dss_protocol nlohmann_json::nlohmann_json
   PRIVATE dss_warnings)
+# The firmware path's source file names, for naming the file id of a failed DSS_ASSERT (FAULT,
+# STATUS) in dss decode: configure-time list, refreshed when files come and go.
+file(GLOB_RECURSE DSS_FIRMWARE_SOURCES CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/lib/*.hpp ${PROJECT_SOURCE_DIR}/lib/*.cpp
+  ${PROJECT_SOURCE_DIR}/drivers/*.hpp ${PROJECT_SOURCE_DIR}/drivers/*.cpp
+  ${PROJECT_SOURCE_DIR}/hal/*.hpp ${PROJECT_SOURCE_DIR}/hal/*.cpp
+  ${PROJECT_SOURCE_DIR}/app/firmware/*.hpp ${PROJECT_SOURCE_DIR}/app/firmware/*.cpp
+  ${PROJECT_SOURCE_DIR}/app/protocol/*.hpp ${PROJECT_SOURCE_DIR}/app/protocol/*.cpp
+  ${PROJECT_SOURCE_DIR}/app/settings/*.hpp ${PROJECT_SOURCE_DIR}/app/settings/*.cpp)
+set(DSS_SOURCE_NAMES_INC "")
+foreach(f ${DSS_FIRMWARE_SOURCES})
+  get_filename_component(n ${f} NAME)
+  string(APPEND DSS_SOURCE_NAMES_INC "\"${n}\",\n")
+endforeach()
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/firmware_source_names.inc CONTENT "${DSS_SOURCE_NAMES_INC}")
+target_include_directories(dss_host PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 # The built-in (host, V <= 9) catalog as the solve pipeline's star lookup. A target of its own so
 # that dss_host does not decide which catalog variant its users link.

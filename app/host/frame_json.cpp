@@ -1,5 +1,7 @@
 #include "host/frame_json.hpp"
 
+#include "core/dss_assert.hpp"
+
 #include "fix/integrity.hpp"
 
 #include <array>
@@ -144,6 +146,25 @@ void merge_integrity(nlohmann::ordered_json& j, const protocol::IntegrityMessage
   else j["protection_level_m"] = nullptr;
 }
 
+std::string firmware_source_name(std::uint32_t file_id) {
+  static constexpr const char* kNames[] = {
+#include "firmware_source_names.inc"
+  };
+  for (const char* n : kNames)
+    if (source_file_id(n) == file_id) return n;
+  return "";
+}
+
+namespace {
+
+nlohmann::ordered_json assert_json(std::uint32_t count, std::uint32_t file_id, std::uint16_t line, std::int32_t value) {
+  char id[12];
+  std::snprintf(id, sizeof id, "0x%08x", file_id);
+  return {{"count", count}, {"file", firmware_source_name(file_id)}, {"file_id", id}, {"line", line}, {"value", value}};
+}
+
+}  // namespace
+
 nlohmann::ordered_json status_to_json(const protocol::StatusMessage& m, std::uint16_t sequence) {
   using namespace protocol;
   nlohmann::ordered_json j;
@@ -176,6 +197,8 @@ nlohmann::ordered_json status_to_json(const protocol::StatusMessage& m, std::uin
   j["stack_free_bytes"] = m.stack_free_bytes;
   j["tracker"] = health_json(m.tracker, firmware::kTrackerCounterNames);
   j["inclinometer"] = health_json(m.inclinometer, firmware::kInclinometerCounterNames);
+  j["faulted"] = (m.flags & kStatusFaulted) != 0;
+  if (m.assert_count > 0) j["assert"] = assert_json(m.assert_count, m.assert_file_id, m.assert_line, m.assert_value);
   return j;
 }
 
@@ -337,6 +360,15 @@ void FrameStreamDecoder::handle(const protocol::Frame& f) {
       ++counts_.settings;
       nlohmann::ordered_json j = settings_to_json(s);
       j["seq"] = f.sequence;
+      on_line_(j);
+      return;
+    }
+    case kMsgFault: {
+      FaultMessage m;
+      if (!decode_fault(f.payload, f.payload_size, m)) return bad("FAULT");
+      ++counts_.faults;
+      nlohmann::ordered_json j{{"type", "fault"}, {"seq", f.sequence}, {"uptime_s", m.uptime_ms * 1e-3}};
+      j["assert"] = assert_json(m.assert_count, m.file_id, m.line, m.value);
       on_line_(j);
       return;
     }

@@ -30,10 +30,12 @@ nlohmann::ordered_json fix_to_json(const protocol::FixMessage& m, std::uint16_t 
 // "n_stars") to the fix line it names.
 void merge_integrity(nlohmann::ordered_json& j, const protocol::IntegrityMessage& m);
 nlohmann::ordered_json status_to_json(const protocol::StatusMessage& m, std::uint16_t sequence);
+// The firmware source file whose id (lib/core/dss_assert.hpp) is `file_id`, or "" when unknown.
+std::string firmware_source_name(std::uint32_t file_id);
 nlohmann::ordered_json settings_to_json(const protocol::Settings& s);
 
 struct DecodeCounts {
-  std::uint64_t fixes = 0, statuses = 0, acks = 0, naks = 0, settings = 0, integrity = 0;
+  std::uint64_t fixes = 0, statuses = 0, acks = 0, naks = 0, settings = 0, integrity = 0, faults = 0;
   std::uint64_t unknown_ids = 0;    // good frames whose id this decoder does not know (skipped)
   std::uint64_t bad_payloads = 0;   // good frames of a known id with a payload of the wrong size
   std::uint64_t implausible_fixes = 0;  // FIX frames flagged valid whose values cannot be (shown invalid)

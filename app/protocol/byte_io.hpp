@@ -25,6 +25,7 @@ class ByteWriter {
   void field(std::uint16_t v) { u16(v); }
   void field(std::uint32_t v) { u32(v); }
   void field(std::uint64_t v) { u64(v); }
+  void field(std::int32_t v) { u32(static_cast<std::uint32_t>(v)); }
   void field(std::int64_t v) { i64(v); }
   void field(float v) { f32(v); }
   void field(double v) { f64(v); }
@@ -62,6 +63,7 @@ class ByteReader {
   void field(std::uint16_t& v) { v = u16(); }
   void field(std::uint32_t& v) { v = u32(); }
   void field(std::uint64_t& v) { v = u64(); }
+  void field(std::int32_t& v) { v = static_cast<std::int32_t>(u32()); }
   void field(std::int64_t& v) { v = i64(); }
   void field(float& v) { v = f32(); }
   void field(double& v) { v = f64(); }

@@ -60,6 +60,23 @@ void status_fields(Msg& m, Io& io) {  // the two health blocks follow (write_hea
 }
 
 template <class Msg, class Io>
+void status_assert_fields(Msg& m, Io& io) {  // after the two health blocks
+  io.field(m.assert_count);
+  io.field(m.assert_file_id);
+  io.field(m.assert_line);
+  io.field(m.assert_value);
+}
+
+template <class Msg, class Io>
+void fault_fields(Msg& m, Io& io) {
+  io.field(m.assert_count);
+  io.field(m.file_id);
+  io.field(m.line);
+  io.field(m.value);
+  io.field(m.uptime_ms);
+}
+
+template <class Msg, class Io>
 void ack_fields(Msg& m, Io& io) {
   io.field(m.command_id);
   io.field(m.command_sequence);
@@ -110,6 +127,14 @@ bool decode_integrity(const std::uint8_t* payload, std::size_t n, IntegrityMessa
   return decode_plain<IntegrityMessage, integrity_fields<IntegrityMessage, ByteReader>>(payload, n, out);
 }
 
+std::size_t encode_fault(const FaultMessage& m, std::uint8_t* out, std::size_t capacity) {
+  return encode_plain<FaultMessage, fault_fields<const FaultMessage, ByteWriter>>(m, out, capacity);
+}
+
+bool decode_fault(const std::uint8_t* payload, std::size_t n, FaultMessage& out) {
+  return decode_plain<FaultMessage, fault_fields<FaultMessage, ByteReader>>(payload, n, out);
+}
+
 const char* to_string(SensorState s) {
   switch (s) {
     case SensorState::kNoData: return "no_data";
@@ -128,6 +153,7 @@ const char* to_string(ErrorSource s) {
     case ErrorSource::kCommandLink: return "command_link";
     case ErrorSource::kSolver: return "solver";
     case ErrorSource::kStorage: return "storage";
+    case ErrorSource::kAssert: return "assert";
   }
   return "unknown";
 }
@@ -177,6 +203,7 @@ std::size_t encode_status(const StatusMessage& m, std::uint8_t* out, std::size_t
   status_fields(m, w);
   write_health(w, m.tracker);
   write_health(w, m.inclinometer);
+  status_assert_fields(m, w);
   return w.ok() ? w.size() : 0;
 }
 
@@ -184,7 +211,9 @@ bool decode_status(const std::uint8_t* payload, std::size_t n, StatusMessage& ou
   ByteReader r(payload, n);
   StatusMessage m;
   status_fields(m, r);
-  if (!read_health(r, m.tracker) || !read_health(r, m.inclinometer) || !r.done()) return false;
+  if (!read_health(r, m.tracker) || !read_health(r, m.inclinometer)) return false;
+  if (r.remaining() > 0) status_assert_fields(m, r);  // absent in a STATUS of an older firmware
+  if (!r.done()) return false;
   out = m;
   return true;
 }

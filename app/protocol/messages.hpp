@@ -15,6 +15,7 @@ inline constexpr std::uint8_t kMsgAck = 0x03;
 inline constexpr std::uint8_t kMsgNak = 0x04;
 inline constexpr std::uint8_t kMsgSettings = 0x05;
 inline constexpr std::uint8_t kMsgIntegrity = 0x06;
+inline constexpr std::uint8_t kMsgFault = 0x07;
 // Host -> firmware.
 inline constexpr std::uint8_t kCmdSetTime = 0x10;
 inline constexpr std::uint8_t kCmdSetEop = 0x11;
@@ -76,6 +77,20 @@ struct IntegrityMessage {
 std::size_t encode_integrity(const IntegrityMessage& m, std::uint8_t* out, std::size_t capacity);
 bool decode_integrity(const std::uint8_t* payload, std::size_t n, IntegrityMessage& out);
 
+// A failed DSS_ASSERT (lib/core/dss_assert.hpp): sent when it fails and then with every STATUS
+// until the watchdog resets the board.
+inline constexpr std::size_t kFaultPayloadSize = 18;
+struct FaultMessage {
+  std::uint32_t assert_count = 0;  // failed asserts since boot
+  std::uint32_t file_id = 0;       // FNV-1a of the source file's name (dss decode names it)
+  std::uint16_t line = 0;
+  std::int32_t value = 0;          // the value given to DSS_ASSERT (0: none)
+  std::uint32_t uptime_ms = 0;     // when it failed
+};
+
+std::size_t encode_fault(const FaultMessage& m, std::uint8_t* out, std::size_t capacity);
+bool decode_fault(const std::uint8_t* payload, std::size_t n, FaultMessage& out);
+
 // Sensor link state as the firmware sees it.
 enum class SensorState : std::uint8_t {
   kNoData = 0,  // never heard from since boot
@@ -93,6 +108,7 @@ enum class ErrorSource : std::uint8_t {
   kCommandLink = 3,
   kSolver = 4,
   kStorage = 5,
+  kAssert = 6,  // a DSS_ASSERT failed: code 0, the FAULT message has where
 };
 const char* to_string(ErrorSource s);
 
@@ -104,6 +120,7 @@ inline constexpr std::uint16_t kStatusStorageFault = 1u << 3;
 inline constexpr std::uint16_t kStatusMoving = 1u << 4;
 inline constexpr std::uint16_t kStatusSettling = 1u << 5;
 inline constexpr std::uint16_t kStatusSlotRecovered = 1u << 6;  // a torn or corrupt slot was skipped at boot
+inline constexpr std::uint16_t kStatusFaulted = 1u << 7;  // a DSS_ASSERT failed: safe state until the watchdog resets
 
 inline constexpr std::size_t kMaxSensorCounters = 20;
 
@@ -136,6 +153,11 @@ struct StatusMessage {
   std::uint32_t stack_free_bytes = 0;
   SensorHealth tracker;
   SensorHealth inclinometer;
+  // The first failed DSS_ASSERT since boot (after the health blocks; absent in older STATUS).
+  std::uint32_t assert_count = 0;
+  std::uint32_t assert_file_id = 0;
+  std::uint16_t assert_line = 0;
+  std::int32_t assert_value = 0;
 };
 
 std::size_t encode_status(const StatusMessage& m, std::uint8_t* out, std::size_t capacity);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "core/dss_assert.hpp"
+
 namespace dss::st16rt {
 
 using namespace wire;
@@ -13,6 +15,7 @@ NspEvent NspParser::append(std::uint8_t byte) {
     len_ = 0;
     return NspEvent::kOverlong;
   }
+  DSS_ASSERT(len_ < buf_.size(), len_);
   buf_[len_++] = byte;
   state_ = State::kFrame;
   return NspEvent::kNone;

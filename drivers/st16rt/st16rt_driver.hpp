@@ -12,6 +12,7 @@
 #include <span>
 
 #include "common/request_cycle.hpp"
+#include "core/dss_assert.hpp"
 #include "hal/serial_port.hpp"
 #include "st16rt/nsp_parser.hpp"
 #include "st16rt/st16rt_result.hpp"
@@ -168,6 +169,7 @@ void St16Driver<Port>::on_frame(const NspFrame& f, std::uint64_t now_us) {
     return;
   }
   resyncing_ = false;
+  DSS_ASSERT(rx_result_len_ + data.size() - 1 <= rx_result_.size(), rx_result_len_);  // `fits` above
   for (std::size_t i = 1; i < data.size(); ++i) rx_result_[rx_result_len_++] = data[i];
   ++next_fragment_;
   if (!f.poll_final()) return;

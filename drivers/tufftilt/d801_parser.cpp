@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstring>
 
+#include "core/dss_assert.hpp"
+
 namespace dss::tufftilt {
 
 namespace {
@@ -221,6 +223,7 @@ D801Event D801Parser::push(std::uint8_t byte) {
     ++counters_.overlong;
     return D801Event::kOverlong;
   }
+  DSS_ASSERT(len_ < line_.size(), len_);
   line_[len_++] = static_cast<char>(byte);
   return D801Event::kNone;
 }

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 
+#include "core/dss_assert.hpp"
 #include "core/status.hpp"
 #include "core/types.hpp"
 
@@ -24,11 +25,13 @@ struct StarBatch {
   // Empties the batch and fixes its size; rows are then filled with set_star.
   Status reset(int stars, int frames);
   void set_star(int i, const Vec3& s_f, const Vec3& s_s, int frame_index) {
+    DSS_ASSERT(i >= 0 && i < n_stars && frame_index >= 0 && frame_index < n_frames, i);
     star_f.row(i) = s_f.transpose();
     star_s.row(i) = s_s.transpose();
     frame[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(frame_index);
   }
   void set_gravity(int frame_index, const Vec3& g_s) {
+    DSS_ASSERT(frame_index >= 0 && frame_index < n_frames, frame_index);
     gravity_s[static_cast<std::size_t>(frame_index)] = g_s;
   }
 
