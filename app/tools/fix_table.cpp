@@ -176,6 +176,13 @@ std::string event_text(const nlohmann::ordered_json& line) {
            " per fix";
     return t;
   }
+  if (type == "fault") {  // a failed DSS_ASSERT (docs/faults.md)
+    const auto a = line.find("assert");
+    if (a == line.end() || !a->is_object()) return "FAULT";
+    const std::string file = a->value("file", "");
+    return "FAULT: assert failed at " + (file.empty() ? a->value("file_id", "?") : file) + ":" +
+           count(*a, "line") + " (value " + count(*a, "value") + "), safe state until the watchdog resets";
+  }
   return "";
 }
 

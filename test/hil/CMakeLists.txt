@@ -43,7 +43,11 @@ if(DSS_QEMU_SYSTEM_ARM AND EXISTS ${DSS_TEST_PYTHON} AND TARGET dss)
   add_test(NAME hil.stack_guard_stops_and_the_watchdog_resets
     COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/watchdog_test.py $<TARGET_FILE:dss>
             ${DSS_FIRMWARE_FAULTS_ELF} stack)
+  add_test(NAME hil.failed_assert_safe_state_and_watchdog_reset
+    COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/watchdog_test.py $<TARGET_FILE:dss>
+            ${DSS_FIRMWARE_FAULTS_ELF} assert)
   set_tests_properties(hil.watchdog_resets_a_hung_firmware hil.stack_guard_stops_and_the_watchdog_resets
+    hil.failed_assert_safe_state_and_watchdog_reset
     PROPERTIES TIMEOUT 180 LABELS "firmware;hil" PASS_REGULAR_EXPRESSION "watchdog test \\([a-z]+\\): passed"
     RUN_SERIAL TRUE)
 endif()
