@@ -71,7 +71,7 @@ TEST(StatusMessage, RoundTripWithCounters) {
   s.inclinometer.counters[19] = 0xDEADBEEFu;
   std::uint8_t buf[400];
   const std::size_t n = encode_status(s, buf, sizeof buf);
-  EXPECT_EQ(n, 80u + 2 + 5 * 4 + 2 + 20 * 4);
+  EXPECT_EQ(n, 80u + 2 + 5 * 4 + 2 + 20 * 4 + 14);  // the assert fields close it
   StatusMessage back;
   ASSERT_TRUE(decode_status(buf, n, back));
   EXPECT_EQ(back.uptime_us, s.uptime_us);
@@ -83,6 +83,47 @@ TEST(StatusMessage, RoundTripWithCounters) {
   EXPECT_FALSE(decode_status(buf, n - 1, back));
   buf[81] = 200;  // tracker counter count beyond the limit
   EXPECT_FALSE(decode_status(buf, n, back));
+}
+
+TEST(StatusMessage, AssertFieldsAfterTheCounters) {
+  StatusMessage s;
+  s.tracker.n_counters = 2;
+  s.inclinometer.n_counters = 3;
+  s.assert_count = 2;
+  s.assert_file_id = 0x89ABCDEFu;
+  s.assert_line = 321;
+  s.assert_value = -5;
+  std::uint8_t buf[400];
+  const std::size_t n = encode_status(s, buf, sizeof buf);
+  const std::size_t at = 84 + 4 * 2 + 4 * 3;  // PROTOCOL.md: 84+4k+4m
+  ASSERT_EQ(n, at + 14);
+  EXPECT_EQ(buf[at], 2);
+  EXPECT_EQ(buf[at + 4] | buf[at + 5] << 8 | buf[at + 6] << 16 | static_cast<std::uint32_t>(buf[at + 7]) << 24, 0x89ABCDEFu);
+  EXPECT_EQ(buf[at + 8] | buf[at + 9] << 8, 321);
+  EXPECT_EQ(buf[at + 10], 0xFB);  // -5, two's complement, little-endian
+  EXPECT_EQ(buf[at + 13], 0xFF);
+  StatusMessage back;
+  ASSERT_TRUE(decode_status(buf, n, back));
+  EXPECT_EQ(back.assert_file_id, 0x89ABCDEFu);
+  EXPECT_EQ(back.assert_value, -5);
+}
+
+TEST(FaultMessage, RoundTripAtTheDocumentedOffsets) {
+  const FaultMessage f{3, 0x01020304u, 0x0506, -2, 0x0A0B0C0Du};
+  std::uint8_t buf[32];
+  ASSERT_EQ(encode_fault(f, buf, sizeof buf), kFaultPayloadSize);
+  EXPECT_EQ(buf[0], 3);
+  EXPECT_EQ(buf[4], 0x04);
+  EXPECT_EQ(buf[8], 0x06);
+  EXPECT_EQ(buf[10], 0xFE);
+  EXPECT_EQ(buf[14], 0x0D);
+  FaultMessage back;
+  ASSERT_TRUE(decode_fault(buf, kFaultPayloadSize, back));
+  EXPECT_EQ(back.file_id, f.file_id);
+  EXPECT_EQ(back.line, f.line);
+  EXPECT_EQ(back.value, -2);
+  EXPECT_EQ(back.uptime_ms, f.uptime_ms);
+  EXPECT_FALSE(decode_fault(buf, kFaultPayloadSize - 1, back));
 }
 
 TEST(AckNak, RoundTrip) {
