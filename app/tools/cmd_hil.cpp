@@ -556,7 +556,9 @@ int run_hil(int argc, char** argv) {
   if (o.fault_rate > 0)  // every injected fault, for the soak's accounting (scripts/soak)
     std::fprintf(stderr, "dss hil: injected %s\n",
                  nlohmann::ordered_json{{"tracker", fault_counters_json(tracker_run.faults())},
-                                        {"inclinometer", fault_counters_json(incl_run.faults())}}
+                                        {"inclinometer", fault_counters_json(incl_run.faults())},
+                                        {"merged_hang_ups", {{"tracker", lock.merged_hang_ups(kLockTracker)},
+                                                             {"inclinometer", lock.merged_hang_ups(kLockInclinometer)}}}}
                      .dump()
                      .c_str());
   if (std::string why; plot.wanted() && !plot.write(truth, summary.text(), why)) {

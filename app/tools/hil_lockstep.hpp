@@ -31,7 +31,13 @@ class HilLockstep {
   void firmware_started();
 
   hal::ISerialPort& port(hal::posix::LockstepChannel c) { return *io_[c]; }
-  void hang_up(hal::posix::LockstepChannel c) { ports_[c].hang_up(); }
+  // Two hang-ups before the firmware's next step reach it as one (a line cannot drop twice in
+  // one step); counted, so that a soak can account for every injected disconnect.
+  void hang_up(hal::posix::LockstepChannel c) {
+    if (ports_[c].hang_up_pending()) ++merged_hang_ups_[c];
+    ports_[c].hang_up();
+  }
+  std::uint32_t merged_hang_ups(hal::posix::LockstepChannel c) const { return merged_hang_ups_[c]; }
   std::uint64_t now_us() const { return now_us_; }
 
   // Sends what was written on every channel, lets the firmware step at now_us(), hands its output
@@ -47,6 +53,7 @@ class HilLockstep {
   std::array<hal::posix::LockstepPort, hal::posix::kLockChannels> ports_;
   std::array<std::unique_ptr<hal::SerialPortAdapter<hal::posix::LockstepPort>>, hal::posix::kLockChannels> io_;
   hal::posix::LockstepMessage out_, in_;
+  std::array<std::uint32_t, hal::posix::kLockChannels> merged_hang_ups_{};
 };
 
 }  // namespace dss::tools

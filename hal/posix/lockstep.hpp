@@ -58,6 +58,7 @@ class LockstepPort {
     hung_up_ = true;
   }
   bool take_hang_up() { return std::exchange(tell_peer_, false); }
+  bool hang_up_pending() const { return tell_peer_; }
 
  private:
   std::deque<std::uint8_t> rx_;
