@@ -11,6 +11,13 @@
 // error; a naive per-star J^T J s^2 underestimates it (test_calibrate proves both by Monte
 // Carlo). Outlier stars are gated on their standardised residual against a robust (MAD) scale
 // and the fit repeated until the inlier set settles.
+//
+// Without a known site (docs/calibration.md, "Calibration without a known site") the site's
+// latitude and longitude join the unknowns: many orientations at one fixed site pin the
+// orientation-dependent parameters (r_x, r_y, S, K_S, K_Z) by making the fixes agree with each
+// other, while dt and dphi only move the whole site and are held at their configured values.
+// Held parameters with a prior sigma pass it on to the fitted ones (and the site) through the
+// fit's linear sensitivity to them.
 #include <Eigen/Core>
 #include <functional>
 #include <string>
@@ -30,6 +37,12 @@ struct CalibrationOptions {
   int max_gate_passes = 5;
   double unobservable_ratio = 1.0;  // flag when sigma exceeds this many prior scales
   double coupling_limit = 0.95;     // flag |correlation| above this
+  // Fit the site's latitude and longitude too (campaign.site is then only the starting point);
+  // dt and dphi are held whatever `fit` says, since without truth the data cannot see them.
+  bool fit_site = false;
+  // 1 sigma of each held parameter's configured value (0: exact). Passed on to the fitted
+  // parameters' and the site's covariance; fitted parameters ignore it.
+  std::array<double, kNumParams> held_prior_sigma{};
   std::function<void(std::string_view)> progress;  // one line at a time (no newline)
 };
 
@@ -41,6 +54,16 @@ struct MetricsSummary {
   int n_orientations = 0;
   int n_failed_fixes = 0;
 };
+
+// The fit's unknowns beyond the 14 parameters: the site's latitude and longitude (free-site fit).
+// Column ids in Observability::params: 0..13 the parameters, then these two.
+inline constexpr int kSiteLatColumn = kNumParams;
+inline constexpr int kSiteLonColumn = kNumParams + 1;
+// Prior scale of a site coordinate: 1e-4 rad (about 640 m), a site known no better than this
+// from the campaign is called unobservable.
+inline constexpr double kSitePriorScaleRad = 1e-4;
+std::string column_name(int column);   // "r_x1" ... "K_Z_y", "site_lat", "site_lon"
+double column_scale(int column);       // kPriorScale or kSitePriorScaleRad
 
 // SVD of the calibration Jacobian (eq. 61-62) over the fitted parameters. Rows of the Jacobian
 // are the whitened residuals; column j is measured in units of kPriorScale[j], so a singular
@@ -58,8 +81,10 @@ struct CalibrationResult {
   std::array<double, kNumParams> sigma{};           // 1 sigma, per-frame error model; 0 if not fitted
   std::array<double, kNumParams> sigma_naive{};     // per-star J^T J s^2 (for comparison only)
   std::array<double, kNumParams> sigma_sandwich{};  // cluster-robust over frames (cross-check)
-  Eigen::MatrixXd covariance;    // fitted x fitted, in parameter units
-  Eigen::MatrixXd correlation;   // fitted x fitted
+  // Over the fitted columns (svd.params order: fitted parameters, then the site if fitted), in
+  // parameter units (site in rad); includes what held parameters' prior sigmas pass on.
+  Eigen::MatrixXd covariance;
+  Eigen::MatrixXd correlation;   // same columns
   Observability svd;
   MetricsSummary before, after;
   double cost_initial = 0.0;     // 1/2 sum of whitened residuals squared, inlier stars
@@ -72,12 +97,22 @@ struct CalibrationResult {
   std::vector<std::pair<std::string, std::string>> coupled;  // strongly correlated pairs
   std::vector<std::string> warnings;                         // readable sentences
   std::vector<std::vector<bool>> inlier;                     // per frame, per star
+  // Free-site fit: the estimated site (same convention as Campaign::site) and its covariance.
+  bool site_fitted = false;
+  CalSite site;
+  Eigen::Matrix2d site_cov_rad2 = Eigen::Matrix2d::Zero();  // (lat, lon)
+  Eigen::Matrix2d site_cov_ne_m2 = Eigen::Matrix2d::Zero();  // (north, east) on the ellipsoid
+  std::vector<std::string> held_unobservable;  // held because the fit cannot see them (dt, dphi)
 };
 
 // Fits `campaign` starting from `start`. Returns false with a reason in `error` (no usable
 // frames, nothing to fit, non-finite input, solver failure); `out` is then untouched.
 bool calibrate(const Campaign& campaign, const CalibrationParams& start,
                const CalibrationOptions& options, CalibrationResult& out, std::string& error);
+
+// A starting site for the free-site fit: the median of the per-frame fixes with `params` (same
+// convention as Campaign::site). False when no frame gives a fix.
+bool estimate_site(const Campaign& campaign, const CalibrationParams& params, CalSite& out);
 
 // Per-frame fixes with `params` applied (the core's inclinometer model and elevation solve,
 // reported latitude = solved + dphi) and their metrics against the known site. `inlier` (per

@@ -68,21 +68,23 @@ Vec3T<T> advance_about_cip_t(const Vec3& s_f, const Vec3& cip_f, const T& dt_s) 
   return out;
 }
 
-// eq. 13 at the latitude the sextant solves for, phi_site - dphi (eq. 55).
-template <typename T>
-Vec3T<T> gravity_f_t(double lat_site_rad, double lon_rad, const T& dphi_rad) {
+// eq. 13 at the latitude the sextant solves for, phi_site - dphi (eq. 55). The site is a
+// constant (L = double) for the known-site fit and a parameter (L = T) for the free-site fit.
+template <typename T, typename L>
+Vec3T<T> gravity_f_t(const L& lat_site_rad, const L& lon_rad, const T& dphi_rad) {
   using std::cos;
   using std::sin;
   const T lat = T(lat_site_rad) - dphi_rad;
-  const double cl = std::cos(lon_rad), sl = std::sin(lon_rad);
+  const L cl = cos(lon_rad), sl = sin(lon_rad);
   return Vec3T<T>{{-cl * cos(lat), -sl * cos(lat), -sin(lat)}};
 }
 
 // The frame's residuals e_i (dimensionless, eq. 14), one per star, written to e[0..n). The
 // turn about the CIP is applied to g_F instead of every star: (R s_F) . g_F = s_F . (R^T g_F),
 // with R^T the turn by +omega dt, so each star costs two dot products.
-template <typename T>
-void frame_residuals_t(const CalFrame& f, const CalSite& site, const Mat3& c_sa, double t_cal_c,
+// lat_lon_rad = {site latitude, site longitude}.
+template <typename T, typename L>
+void frame_residuals_t(const CalFrame& f, const L* lat_lon_rad, const Mat3& c_sa, double t_cal_c,
                        const T* p, T* e) {
   using std::cos;
   using std::sin;
@@ -91,7 +93,7 @@ void frame_residuals_t(const CalFrame& f, const CalSite& site, const Mat3& c_sa,
   for (int r = 0; r < 3; ++r) {
     g_s[r] = c_sa(r, 0) * g_a.v[0] + c_sa(r, 1) * g_a.v[1] + c_sa(r, 2) * g_a.v[2];
   }
-  const Vec3T<T> g_f = gravity_f_t(site.lat_rad, site.lon_rad, p[kDphi]);
+  const Vec3T<T> g_f = gravity_f_t(lat_lon_rad[0], lat_lon_rad[1], p[kDphi]);
   const T a = kEarthRateRadPerS * p[kDt];  // R^T: +omega dt about the CIP (Rodrigues)
   const T ca = cos(a), sa = sin(a);
   const Vec3& k = f.cip_f;
@@ -106,6 +108,14 @@ void frame_residuals_t(const CalFrame& f, const CalSite& site, const Mat3& c_sa,
     const T pred = s.s_f.x() * h[0] + s.s_f.y() * h[1] + s.s_f.z() * h[2];
     e[i] = meas - pred;
   }
+}
+
+// The same at a known site.
+template <typename T>
+void frame_residuals_t(const CalFrame& f, const CalSite& site, const Mat3& c_sa, double t_cal_c,
+                       const T* p, T* e) {
+  const double lat_lon_rad[2] = {site.lat_rad, site.lon_rad};
+  frame_residuals_t(f, lat_lon_rad, c_sa, t_cal_c, p, e);
 }
 
 }  // namespace dss::calib
