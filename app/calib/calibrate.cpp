@@ -445,8 +445,10 @@ Eigen::MatrixXd held_prior_covariance(const Linearisation& lin, const Linearisat
 Eigen::Matrix2d site_ne_m2(const Eigen::Matrix2d& cov_ll, const CalSite& site, const Ellipsoid& e) {
   const double rn = meridian_radius_m(e, site.lat_rad) + site.h_m;
   const double re = (prime_vertical_radius_m(e, site.lat_rad) + site.h_m) * std::cos(site.lat_rad);
-  const Eigen::Matrix2d d = Eigen::Vector2d(rn, re).asDiagonal();
-  return d * cov_ll * d;
+  const double off = cov_ll(0, 1) * rn * re;
+  Eigen::Matrix2d out;
+  out << cov_ll(0, 0) * rn * rn, off, off, cov_ll(1, 1) * re * re;
+  return out;
 }
 
 // Covariance (per-frame model, plus held priors), the naive and sandwich cross-checks, the
@@ -461,6 +463,7 @@ void covariances(const Linearisation& lin, const Linearisation* held,
   const Eigen::MatrixXd ainv = normal_inverse(lin.jw);
   Eigen::MatrixXd cov_scaled = s2 * ainv;  // in prior units
   if (held) cov_scaled += held_prior_covariance(lin, *held, held_cols, ainv, o);
+  cov_scaled = (0.5 * (cov_scaled + cov_scaled.transpose())).eval();  // exactly symmetric
   const Eigen::VectorXd prior = scales_of(cols);
   r.covariance = prior.asDiagonal() * cov_scaled * prior.asDiagonal();
 

@@ -1,5 +1,7 @@
 #include "calib/report.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 
@@ -32,11 +34,28 @@ Display display_of(int j) {
   return {"arcsec/degC", kArcsecPerRad, 0.0};
 }
 
+// Column headers are six wide: "site_lat" would lose its last letters.
+std::string short_name(int column) {
+  if (column == kSiteLatColumn) return "s.lat";
+  if (column == kSiteLonColumn) return "s.lon";
+  return column_name(column);
+}
+
 void metrics_line(std::string& s, const char* label, const MetricsSummary& m) {
-  add(s, "  %-7s rms residual %8.2f arcsec   sigma_w %9.1f m   sigma_b %9.1f m   sigma_T %9.1f m"
+  char sigma_t[32] = "undefined";
+  if (std::isfinite(m.sigma_t_m)) std::snprintf(sigma_t, sizeof sigma_t, "%9.1f m", m.sigma_t_m);
+  add(s, "  %-7s rms residual %8.2f arcsec   sigma_w %9.1f m   sigma_b %9.1f m   sigma_T %s"
          "   (noise alone: sigma_T %.1f m; %d fixes, %d orientations)\n",
-      label, m.rms_residual_arcsec, m.sigma_w_m, m.sigma_b_m, m.sigma_t_m, m.predicted_sigma_t_m,
+      label, m.rms_residual_arcsec, m.sigma_w_m, m.sigma_b_m, sigma_t, m.predicted_sigma_t_m,
       m.n_fixes, m.n_orientations);
+}
+
+void site_lines(std::string& s, const CalibrationResult& r) {
+  const Eigen::Matrix2d& c = r.site_cov_ne_m2;
+  add(s, "\nsite (fitted, no truth): lat %.7f deg  lon %.7f deg  1 sigma north %.1f m  east %.1f m"
+         "  (correlation %+.2f)\n",
+      r.site.lat_rad * kDegPerRad, r.site.lon_rad * kDegPerRad, std::sqrt(c(0, 0)),
+      std::sqrt(c(1, 1)), c(0, 1) / std::sqrt(c(0, 0) * c(1, 1)));
 }
 
 }  // namespace
@@ -61,22 +80,27 @@ std::string format_report(const CalibrationResult& r) {
           d.unit, st, ft, r.sigma[u] * d.factor, r.sigma_naive[u] * d.factor,
           unobs ? "UNOBSERVABLE" : "");
     } else {
-      add(s, "  %-9s %-12s %14.4f %14s %12s %12s\n", std::string(kParamNames[u]).c_str(), d.unit,
-          st, "(held)", "-", "-");
+      const bool unseen = std::find(r.held_unobservable.begin(), r.held_unobservable.end(),
+                                    kParamNames[u]) != r.held_unobservable.end();
+      add(s, "  %-9s %-12s %14.4f %14s %12s %12s  %s\n", std::string(kParamNames[u]).c_str(), d.unit,
+          st, "(held)", "-", "-", unseen ? "UNOBSERVABLE without a known site" : "");
     }
   }
-  add(s, "\nmetrics (per-frame fixes against the known site, eq. 58-60):\n");
+  if (r.site_fitted) site_lines(s, r);
+  add(s, r.site_fitted ? "\nmetrics (per-frame fixes about the fitted site, eq. 58-60; sigma_T needs "
+                         "truth):\n"
+                       : "\nmetrics (per-frame fixes against the known site, eq. 58-60):\n");
   metrics_line(s, "before", r.before);
   metrics_line(s, "after", r.after);
 
   const Eigen::Index n = r.correlation.rows();
   add(s, "\ncorrelation of the fitted parameters:\n  %-9s", "");
   for (Eigen::Index b = 0; b < n; ++b) {
-    add(s, " %6.6s", std::string(kParamNames[static_cast<std::size_t>(r.svd.params[static_cast<std::size_t>(b)])]).c_str());
+    add(s, " %6.6s", short_name(r.svd.params[static_cast<std::size_t>(b)]).c_str());
   }
   s += "\n";
   for (Eigen::Index a = 0; a < n; ++a) {
-    add(s, "  %-9s", std::string(kParamNames[static_cast<std::size_t>(r.svd.params[static_cast<std::size_t>(a)])]).c_str());
+    add(s, "  %-9s", column_name(r.svd.params[static_cast<std::size_t>(a)]).c_str());
     for (Eigen::Index b = 0; b < n; ++b) add(s, " %+6.2f", r.correlation(a, b));
     s += "\n";
   }

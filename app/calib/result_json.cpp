@@ -1,5 +1,7 @@
 #include "calib/result_json.hpp"
 
+#include <cmath>
+
 namespace dss::calib {
 
 using nlohmann::ordered_json;
@@ -21,6 +23,19 @@ ordered_json object_from(const std::array<double, kNumParams>& v, double t_cal_c
 
 }  // namespace
 
+ordered_json site_to_json(const CalibrationResult& r) {
+  ordered_json j;
+  j["lat_deg"] = r.site.lat_rad * kDegPerRad;
+  j["lon_deg"] = r.site.lon_rad * kDegPerRad;
+  j["h_m"] = r.site.h_m;
+  const Eigen::Matrix2d& c = r.site_cov_ne_m2;
+  j["cov_north_east_m2"] = {{c(0, 0), c(0, 1)}, {c(1, 0), c(1, 1)}};
+  j["sigma_north_m"] = std::sqrt(c(0, 0));
+  j["sigma_east_m"] = std::sqrt(c(1, 1));
+  j["held_unobservable"] = r.held_unobservable;
+  return j;
+}
+
 ordered_json calibration_to_json(const CalibrationParams& p) { return object_from(p.x, p.t_cal_c); }
 
 ordered_json sigma_to_json(const std::array<double, kNumParams>& sigma) {
@@ -32,7 +47,13 @@ ordered_json metrics_to_json(const MetricsSummary& m) {
   j["rms_residual_arcsec"] = m.rms_residual_arcsec;
   j["sigma_w_m"] = m.sigma_w_m;
   j["sigma_b_m"] = m.sigma_b_m;
-  j["sigma_T_m"] = m.sigma_t_m;
+  if (std::isfinite(m.sigma_t_m)) {
+    j["sigma_T_m"] = m.sigma_t_m;
+  } else {
+    j["sigma_T_m"] = nullptr;
+    j["sigma_T_undefined"] = "no truth: the site is estimated from these fixes, so their error "
+                             "about the true site cannot be measured";
+  }
   j["predicted_sigma_T_m"] = m.predicted_sigma_t_m;
   j["n_fixes"] = m.n_fixes;
   j["n_orientations"] = m.n_orientations;
@@ -44,13 +65,14 @@ ordered_json result_to_json(const CalibrationResult& r) {
   ordered_json j;
   j["calibration"] = calibration_to_json(r.fitted);
   j["sigma"] = sigma_to_json(r.sigma);
+  if (r.site_fitted) j["site"] = site_to_json(r);
   j["metrics"]["before"] = metrics_to_json(r.before);
   j["metrics"]["after"] = metrics_to_json(r.after);
 
   ordered_json names = ordered_json::array(), prior = ordered_json::array();
   for (int p : r.svd.params) {
-    names.push_back(std::string(kParamNames[static_cast<std::size_t>(p)]));
-    prior.push_back(kPriorScale[static_cast<std::size_t>(p)]);
+    names.push_back(column_name(p));
+    prior.push_back(column_scale(p));
   }
   ordered_json vt = ordered_json::array();
   for (Eigen::Index k = 0; k < r.svd.vt.rows(); ++k) {

@@ -15,9 +15,13 @@ nlohmann::ordered_json calibration_to_json(const CalibrationParams& p);
 // The same structure for per-parameter values (sigma); T_cal_c is 0 (never fitted).
 nlohmann::ordered_json sigma_to_json(const std::array<double, kNumParams>& sigma);
 
+// The free-site fit's site (Campaign::site convention): lat_deg, lon_deg, h_m,
+// cov_north_east_m2 (2x2, m^2), sigma_north_m, sigma_east_m, held_unobservable.
+nlohmann::ordered_json site_to_json(const CalibrationResult& r);
+
 nlohmann::ordered_json metrics_to_json(const MetricsSummary& m);
 
-// The whole result: calibration, sigma, metrics, svd, fit, correlation, unobservable,
+// The whole result: calibration, sigma, site (free-site fit only), metrics, svd, fit, correlation, unobservable,
 // coupled, warnings.
 nlohmann::ordered_json result_to_json(const CalibrationResult& r);
 

@@ -1,7 +1,8 @@
-// `dss calibrate`: the 14-parameter calibration of paper §3-4 at a known site. Reads the
+// `dss calibrate`: the 14-parameter calibration of paper §3-4 at a known site, or without one
+// (docs/calibration.md): the site joins the unknowns and dt, dphi are held. Reads the
 // configuration (its calibration is the starting point) and an observation log, fits the
-// parameters the mask selects, writes one JSON object to stdout (calibration, sigma, metrics,
-// svd, ...) and the readable report to stderr or --report FILE.
+// parameters the mask selects, writes one JSON object to stdout (calibration, sigma, site,
+// metrics, svd, ...) and the readable report to stderr or --report FILE.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
@@ -37,7 +38,11 @@ std::vector<std::string> hold_unobservable(const calib::Campaign& campaign,
   if (result.unobservable.empty()) return {};
   calib::CalibrationOptions held_options = options;
   std::string list, error;
-  for (const std::string& name : result.unobservable) list += (list.empty() ? "" : ",") + name;
+  for (const std::string& name : result.unobservable) {
+    if (name == "site_lat" || name == "site_lon") continue;  // the site cannot be held
+    list += (list.empty() ? "" : ",") + name;
+  }
+  if (list.empty()) return {};
   calib::ParamMask held{};
   if (!calib::parse_param_list(list, held, error)) return {};
   for (std::size_t i = 0; i < held.size(); ++i)
@@ -52,6 +57,9 @@ std::vector<std::string> hold_unobservable(const calib::Campaign& campaign,
   std::fprintf(stderr, "dss calibrate: unobservable, held at the configured value: %s\n", list.c_str());
   // The held parameters stay listed as unobservable, with the first fit's warnings on them.
   const std::vector<std::string> names = result.unobservable;
+  std::vector<std::string> held_names;
+  for (const std::string& n : names)
+    if (n != "site_lat" && n != "site_lon") held_names.push_back(n);
   std::vector<std::string> warnings = result.warnings;
   for (std::string& w : refit.warnings) warnings.push_back(std::move(w));
   result = std::move(refit);
@@ -59,7 +67,7 @@ std::vector<std::string> hold_unobservable(const calib::Campaign& campaign,
     if (std::find(result.unobservable.begin(), result.unobservable.end(), n) == result.unobservable.end())
       result.unobservable.push_back(n);
   result.warnings = std::move(warnings);
-  return names;
+  return held_names;
 }
 
 // Fitted parameters that end on the bound of their validity box: not determined by the data.
@@ -71,6 +79,68 @@ std::vector<std::string> params_at_bound(const calib::CalibrationResult& r) {
       out.emplace_back(calib::kParamNames[j]);
   }
   return out;
+}
+
+void print_log_stats(const calib::LogCampaignStats& stats, const host::Config& config) {
+  std::fprintf(stderr,
+               "dss calibrate: %d lines, %d frames used (%d malformed, %d without inclinometer, "
+               "%d unusable), %d stars (%d unidentified)\n",
+               stats.lines, stats.frames_used, stats.malformed_lines,
+               stats.frames_without_inclinometer, stats.frames_unusable, stats.stars_used,
+               stats.stars_unidentified);
+  for (const std::string& e : stats.errors) std::fprintf(stderr, "dss calibrate: %s\n", e.c_str());
+  if (stats.frames_without_temp > 0) {
+    std::string lines;
+    for (int l : stats.lines_without_temp) lines += (lines.empty() ? "line " : ", line ") + std::to_string(l);
+    if (stats.frames_without_temp > static_cast<int>(stats.lines_without_temp.size())) lines += ", ...";
+    std::fprintf(stderr,
+                 "dss calibrate: %d frames without incl.temp_c (%s): taken at T_cal_c = %g deg C, so "
+                 "they carry no information on K_S and K_Z\n",
+                 stats.frames_without_temp, lines.c_str(), config.incl.t_cal_c);
+  }
+}
+
+calib::CalSite geodetic_site(const calib::CalSite& astronomic, const host::Config& cfg) {
+  calib::CalSite g = astronomic;
+  g.lat_rad = astronomic.lat_rad - cfg.xi_arcsec * kRadPerArcsec;
+  g.lon_rad = astronomic.lon_rad - cfg.eta_arcsec * kRadPerArcsec / std::cos(g.lat_rad);
+  return g;
+}
+
+// The campaign of the log text at one (geodetic) site: the apparent places and refraction are
+// reduced there.
+bool campaign_at(const std::string& log_text, const host::Config& cfg, const calib::CalSite& site,
+                 calib::Campaign& campaign, calib::LogCampaignStats& stats, std::string& error) {
+  std::istringstream log(log_text);
+  stats = calib::LogCampaignStats{};
+  return calib::campaign_from_log(log, cfg, site, calib::LogCampaignOptions{}, campaign, stats,
+                                  error);
+}
+
+// Without a known site: the log reduced at a provisional site, a starting site from the median
+// of the per-frame fixes, the log reduced again there, the fit, and once more at the fitted site
+// (so the reduction's site-dependent terms, refraction and diurnal aberration, are the fit's).
+bool calibrate_free_site(const std::string& log_text, const host::Config& cfg, double h_m,
+                         const calib::CalibrationParams& start,
+                         const calib::CalibrationOptions& options, calib::Campaign& campaign,
+                         calib::LogCampaignStats& stats, calib::CalibrationResult& result,
+                         std::string& error) {
+  calib::CalSite site{defaults::kSiteLatDeg * kRadPerDeg, defaults::kSiteLonDeg * kRadPerDeg, h_m};
+  if (!campaign_at(log_text, cfg, site, campaign, stats, error)) return false;
+  calib::CalSite estimate;
+  if (!calib::estimate_site(campaign, start, estimate)) {
+    error = "no frame gives a fix with the configured calibration: no starting site";
+    return false;
+  }
+  site = geodetic_site(estimate, cfg);
+  std::fprintf(stderr, "dss calibrate: no site given: starting at %.6f, %.6f (median of the fixes)\n",
+               site.lat_rad * kDegPerRad, site.lon_rad * kDegPerRad);
+  for (int round = 0; round < 2; ++round) {
+    if (!campaign_at(log_text, cfg, site, campaign, stats, error)) return false;
+    if (!calib::calibrate(campaign, start, options, result, error)) return false;
+    site = geodetic_site(result.site, cfg);
+  }
+  return true;
 }
 
 }  // namespace
@@ -85,8 +155,9 @@ int run_calibrate(int argc, char** argv) {
   app.add_option("--config", config_path, "configuration JSON (its calibration is the start)")
       ->required();
   app.add_option("--log", log_path, "observation log (JSON Lines)")->required();
-  // The calibration site is surveyed truth: all three coordinates, none defaulted.
-  SiteOptions site_options(app, SiteHeight::kRequired, SiteNeed::kRequired);
+  // A calibration site is surveyed truth: all three coordinates, none defaulted. Without one the
+  // site is fitted (its height from --h-m or the default).
+  SiteOptions site_options(app, SiteHeight::kRequired, SiteNeed::kOptional);
   add_body_option(app, body);
   auto* fit_opt = app.add_option("--fit", fit_list, "comma-separated parameters to fit (default all)");
   app.add_option("--omit", omit_list, "comma-separated parameters to hold at the start")
@@ -99,10 +170,21 @@ int run_calibrate(int argc, char** argv) {
       ->check(CLI::Range(2.0, 100.0));
   app.add_option("--max-iterations", options.max_iterations, "solver iterations per pass")
       ->check(CLI::Range(1, 100000));
+  double dt_sigma_s = 0.0, dphi_sigma_arcsec = 0.0;
+  app.add_option("--dt-sigma-s", dt_sigma_s,
+                 "1 sigma of the configured dt_s when held (clock sync error), passed on to the "
+                 "sigmas and the site covariance")
+      ->check(CLI::Range(0.0, 60.0));
+  app.add_option("--dphi-sigma-arcsec", dphi_sigma_arcsec,
+                 "1 sigma of the configured dphi_rad when held (deflection model), passed on")
+      ->check(CLI::Range(0.0, 200.0));
   bool allow_partial = false;
   app.add_flag("--allow-partial", allow_partial,
                "exit 0 even when a fitted parameter ends on its bound (\"usable\": false)");
   app.footer(
+      "Without --site (or --lat-deg/--lon-deg) the site's latitude and longitude are fitted with "
+      "the orientation-dependent parameters, dt_s and dphi_rad are held (they only move the "
+      "whole site) and \"site\" is written; sigma_T is then undefined. "
       "Parameters the data cannot observe are held at the configuration's value and listed in "
       "\"held\". A parameter still on the bound of its validity box makes the result "
       "\"usable\": false and the exit status 1 unless --allow-partial; dss upload-calibration "
@@ -150,38 +232,27 @@ int run_calibrate(int argc, char** argv) {
     return kExitRejected;
   }
   std::fprintf(stderr, "dss calibrate: reading %s\n", log_path.c_str());
-  calib::Campaign campaign;
-  calib::LogCampaignStats stats;
-  if (!calib::campaign_from_log(log, config, site, calib::LogCampaignOptions{}, campaign, stats,
-                                error)) {
-    std::fprintf(stderr, "dss calibrate: %s: %s\n", log_path.c_str(), error.c_str());
-    return 1;
-  }
-  std::fprintf(stderr,
-               "dss calibrate: %d lines, %d frames used (%d malformed, %d without inclinometer, "
-               "%d unusable), %d stars (%d unidentified)\n",
-               stats.lines, stats.frames_used, stats.malformed_lines,
-               stats.frames_without_inclinometer, stats.frames_unusable, stats.stars_used,
-               stats.stars_unidentified);
-  for (const std::string& e : stats.errors) std::fprintf(stderr, "dss calibrate: %s\n", e.c_str());
-  if (stats.frames_without_temp > 0) {
-    std::string lines;
-    for (int l : stats.lines_without_temp) lines += (lines.empty() ? "line " : ", line ") + std::to_string(l);
-    if (stats.frames_without_temp > static_cast<int>(stats.lines_without_temp.size())) lines += ", ...";
-    std::fprintf(stderr,
-                 "dss calibrate: %d frames without incl.temp_c (%s): taken at T_cal_c = %g deg C, so "
-                 "they carry no information on K_S and K_Z\n",
-                 stats.frames_without_temp, lines.c_str(), config.incl.t_cal_c);
-  }
-
+  std::ostringstream log_buffer;
+  log_buffer << log.rdbuf();
+  const std::string log_text = log_buffer.str();
   const calib::CalibrationParams start =
       calib::CalibrationParams::from_inclinometer(config.incl, config.dt_s, config.dphi_rad);
+  options.held_prior_sigma[calib::kDt] = dt_sigma_s;
+  options.held_prior_sigma[calib::kDphi] = dphi_sigma_arcsec * kRadPerArcsec;
+  options.fit_site = !site_options.given();
   options.progress = [](std::string_view s) {
     std::fprintf(stderr, "%.*s\n", static_cast<int>(s.size()), s.data());
   };
+  calib::Campaign campaign;
+  calib::LogCampaignStats stats;
   calib::CalibrationResult result;
-  if (!calib::calibrate(campaign, start, options, result, error)) {
-    std::fprintf(stderr, "dss calibrate: %s\n", error.c_str());
+  const bool fitted = options.fit_site
+      ? calibrate_free_site(log_text, config, site.h_m, start, options, campaign, stats, result, error)
+      : campaign_at(log_text, config, site, campaign, stats, error) &&
+            calib::calibrate(campaign, start, options, result, error);
+  print_log_stats(stats, config);
+  if (!fitted) {
+    std::fprintf(stderr, "dss calibrate: %s: %s\n", log_path.c_str(), error.c_str());
     return 1;
   }
   const std::vector<std::string> held = hold_unobservable(campaign, start, options, result);
@@ -206,7 +277,14 @@ int run_calibrate(int argc, char** argv) {
     std::fprintf(stderr, "dss calibrate: report written to %s\n", report_path.c_str());
   }
   nlohmann::ordered_json out = calib::result_to_json(result);
-  out["held"] = held;
+  if (result.site_fitted) {
+    const calib::CalSite g = geodetic_site(result.site, config);
+    out["site"]["lat_deg"] = g.lat_rad * kDegPerRad;  // geodetic: the deflection taken off
+    out["site"]["lon_deg"] = g.lon_rad * kDegPerRad;
+  }
+  std::vector<std::string> all_held = result.held_unobservable;
+  all_held.insert(all_held.end(), held.begin(), held.end());
+  out["held"] = all_held;
   out["at_bound"] = at_bound;
   out["usable"] = at_bound.empty();
   std::printf("%s\n", out.dump(2).c_str());

@@ -107,7 +107,7 @@ SiteOptions::SiteOptions(CLI::App& app, SiteHeight height, SiteNeed need)
   // A required site has no default to show.
   for (CLI::Option* o : {lat_, lon_, h_}) {
     if (o && need == SiteNeed::kDefaulted) o->capture_default_str();
-    if (o && need == SiteNeed::kRequired) o->default_str("");
+    if (o && need != SiteNeed::kDefaulted) o->default_str("");
   }
   text_opt_ = app.add_option("--site", text_,
                              "the site in one value, LAT_DEG,LON_DEG[,H_M] (instead of --lat-deg, "
@@ -120,6 +120,7 @@ SiteOptions::SiteOptions(CLI::App& app, SiteHeight height, SiteNeed need)
 bool SiteOptions::resolve(std::string& error) {
   if (text_opt_->count() > 0) return parse_site_text(text_, height_, site, error);
   if (need_ == SiteNeed::kDefaulted) return true;
+  if (need_ == SiteNeed::kOptional && !given()) return true;
   const bool height_missing = height_ == SiteHeight::kRequired && h_->count() == 0;
   if (lat_->count() == 0 || lon_->count() == 0 || height_missing) {
     error = std::string("the site is required: --site ") + site_form(height_) +
@@ -127,6 +128,10 @@ bool SiteOptions::resolve(std::string& error) {
     return false;
   }
   return true;
+}
+
+bool SiteOptions::given() const {
+  return text_opt_->count() > 0 || lat_->count() > 0 || lon_->count() > 0;
 }
 
 CLI::Option* add_height_option(CLI::App& app, double& h_m) {

@@ -26,7 +26,8 @@ inline constexpr double kMaxSiteHeightM = 100000.0;
 inline constexpr std::string_view kKnownBodies[] = {"earth"};
 
 enum class SiteHeight : std::uint8_t { kNone, kOptional, kRequired };
-enum class SiteNeed : std::uint8_t { kDefaulted, kRequired };
+// kOptional: no site at all (given() false; the height alone may be given) or a whole one.
+enum class SiteNeed : std::uint8_t { kDefaulted, kRequired, kOptional };
 
 struct Site {
   double lat_deg = defaults::kSiteLatDeg;
@@ -45,6 +46,7 @@ class SiteOptions {
  public:
   SiteOptions(CLI::App& app, SiteHeight height, SiteNeed need);
   bool resolve(std::string& error);
+  bool given() const;  // --site, --lat-deg or --lon-deg was given
   Site site;
 
  private:

@@ -75,6 +75,51 @@ assert len(r["svd"]["names"]) == 6
 print("articulate --omit: nothing flagged, 6 parameters fitted")
 PY
 
+# Without --site: the site is fitted with the orientation parameters, dt and dphi held. With
+# them configured from the known-site fit, the site comes back within 3 sigma of the known one
+# and the parameters within the known-site fit's 3 sigma of the injection.
+"$py" - "$work/cfg.json" "$work/strap.json" "$work/cfg_free.json" <<'PY'
+import json, sys
+cfg, known = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+cfg["calibration"] = {"dt_s": known["calibration"]["dt_s"], "dphi_rad": known["calibration"]["dphi_rad"]}
+json.dump(cfg, open(sys.argv[3], "w"))
+PY
+"$dss" calibrate --config "$work/cfg_free.json" --log "$work/strap.jsonl" --h-m 0 \
+  > "$work/free.json" 2> "$work/free.err"
+grep -q "no site given: starting at" "$work/free.err"
+grep -q "site (fitted, no truth)" "$work/free.err"
+"$py" - "$work/free.json" "$work/strap.json" "$work/cfg_free.json" <<'PY'
+import json, math, sys
+r, known, cfg = (json.load(open(p)) for p in sys.argv[1:4])
+site = r["site"]
+assert list(site)[:3] == ["lat_deg", "lon_deg", "h_m"], list(site)
+cov = site["cov_north_east_m2"]
+assert cov[0][1] == cov[1][0] and cov[0][0] > 0 and cov[1][1] > 0
+assert r["held"] == ["dt_s", "dphi_rad"], r["held"]
+assert r["calibration"]["dt_s"] == cfg["calibration"]["dt_s"]
+assert r["calibration"]["dphi_rad"] == cfg["calibration"]["dphi_rad"]
+assert r["sigma"]["dt_s"] == 0 and r["sigma"]["dphi_rad"] == 0
+after = r["metrics"]["after"]
+assert after["sigma_T_m"] is None and "no truth" in after["sigma_T_undefined"]
+assert r["svd"]["names"][-2:] == ["site_lat", "site_lon"]
+lat0, lon0 = 43.6577, -79.3788
+m_per_deg = math.pi / 180 * 6367e3
+dn = (site["lat_deg"] - lat0) * m_per_deg
+de = (site["lon_deg"] - lon0) * m_per_deg * math.cos(math.radians(lat0))
+assert abs(dn) < 3 * math.sqrt(cov[0][0]) and abs(de) < 3 * math.sqrt(cov[1][1]), (dn, de, cov)
+bad = []
+for k in ["r_x", "r_y", "S", "K_S", "K_Z"]:
+    for i, (a, b) in enumerate(zip(r["calibration"][k], known["calibration"][k])):
+        if abs(a - b) > 3 * known["sigma"][k][i]:
+            bad.append(f"{k}[{i}] {a:.6g} vs known-site {b:.6g}")
+assert not bad, bad
+print(f"free site: {dn:+.1f} m north, {de:+.1f} m east of the known site "
+      f"(1 sigma {math.sqrt(cov[0][0]):.1f}, {math.sqrt(cov[1][1]):.1f} m)")
+PY
+# A partial site is still refused: --lat-deg alone is neither a known site nor none.
+if "$dss" calibrate --config "$work/cfg.json" --log "$work/strap.jsonl" --lat-deg 43 2> "$work/e8"; then exit 1; fi
+grep -q "the site is required" "$work/e8"
+
 # Refused arguments: exit status 2 and a message naming the problem.
 if "$dss" calibrate --config "$work/cfg.json" --log "$work/art.jsonl" --site 91,0,0 2> "$work/e1"; then exit 1; fi
 grep -q "latitude" "$work/e1"

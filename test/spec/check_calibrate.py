@@ -507,7 +507,16 @@ def check_malformed():
               "rc=%d stderr=%r cmd: dss %s" % (rc, " | ".join(msg[-3:]), " ".join(args)))
 
     base = ["calibrate", "--config", cfg, "--log", glog]
-    expect_error("missing --site", base, r"site")
+    expect_error("--lat-deg alone (a partial site)", base + ["--lat-deg", "43.6577"], r"site")
+    # No site at all is the free-site fit: it writes the fitted site and holds dt and dphi.
+    rc, out, err = run(base)
+    try:
+        free = json.loads(out)
+    except ValueError:
+        free = {}
+    check("no --site: the site is fitted (\"site\" written, dt_s and dphi_rad held)",
+          "site" in free and free.get("held", [])[:2] == ["dt_s", "dphi_rad"],
+          "rc=%d keys=%s" % (rc, sorted(free)))
     expect_error("--site abc", base + ["--site", "abc"], r"site")
     expect_error("--site 95,0,0 (latitude out of range)", base + ["--site", "95,0,0"], r"site|latitude")
     expect_error("--site LAT,LON (height missing)", base + ["--site", "43.6577,-79.3788"], r"site")
