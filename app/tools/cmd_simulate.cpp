@@ -99,8 +99,18 @@ int run_simulate(int argc, char** argv) {
   app.add_option("--plan", plan_name,
                  "orientation plan: random (heading uniform, tilts N(0, --tilt-sigma-deg)), "
                  "headings (--headings-deg at --tilt-deg), strapdown (4 headings x level + 10 deg "
-                 "about 4 axes), articulate (level within 0.02 deg, 6 headings)")
-      ->check(CLI::IsMember({"random", "headings", "strapdown", "articulate"}));
+                 "about 4 axes), articulate (level within 0.02 deg, 6 headings), spin (in situ: turn in place "
+                 "through --spin-headings on each slope of --spin-tilts-deg)")
+      ->check(CLI::IsMember({"random", "headings", "strapdown", "articulate", "spin"}));
+  std::vector<double> spin_tilts_deg{0.0, 5.0, 10.0};
+  int spin_headings = 6;
+  app.add_option("--spin-tilts-deg", spin_tilts_deg, "spin plan: the slopes turned on")
+      ->delimiter(',')
+      ->check(CLI::Range(0.0, 30.0))
+      ->capture_default_str();
+  app.add_option("--spin-headings", spin_headings, "spin plan: headings per slope")
+      ->check(CLI::Range(1, 360))
+      ->capture_default_str();
   app.add_option("--orientations", orientations, "random plan: number of orientations")
       ->check(CLI::Range(1, 100000));
   app.add_option("--tilt-sigma-deg", tilt_sigma_deg, "random plan: tilt per axis, 1 sigma")
@@ -178,6 +188,10 @@ int run_simulate(int argc, char** argv) {
     std::fprintf(stderr, "dss simulate: --headings-deg needs 1 to 10000 values\n");
     return 2;
   }
+  if (plan_name == "spin" && (spin_tilts_deg.empty() || spin_tilts_deg.size() > 100)) {
+    std::fprintf(stderr, "dss simulate: --spin-tilts-deg needs 1 to 100 values\n");
+    return 2;
+  }
 
   sim::SceneConfig scene;
   scene.lat_rad = lat_deg * kRadPerDeg;
@@ -227,6 +241,9 @@ int run_simulate(int argc, char** argv) {
   for (double h : headings_deg) plan_options.headings_rad.push_back(h * kRadPerDeg);
   plan_options.tilt_rad = tilt_deg * kRadPerDeg;
   plan_options.jitter_rad = jitter_deg * kRadPerDeg;
+  plan_options.spin_tilts_rad.clear();
+  for (double t : spin_tilts_deg) plan_options.spin_tilts_rad.push_back(t * kRadPerDeg);
+  plan_options.spin_headings = spin_headings;
   plan_options.seed = seed;
   const std::vector<sim::PlannedOrientation> plan = sim::make_plan(plan_options);
 

@@ -11,6 +11,7 @@ bool parse_plan_kind(std::string_view name, PlanKind& out) {
   else if (name == "headings") out = PlanKind::kHeadings;
   else if (name == "strapdown") out = PlanKind::kStrapdown;
   else if (name == "articulate") out = PlanKind::kArticulate;
+  else if (name == "spin") out = PlanKind::kSpin;
   else return false;
   return true;
 }
@@ -55,6 +56,19 @@ std::vector<PlannedOrientation> make_plan(const PlanOptions& o) {
         const double az = kTwoPi * rng.uniform();
         plan.push_back({kTwoPi * h / o.articulate_headings + jitter(),
                         TiltAngles{r * std::cos(az), r * std::sin(az)}});
+      }
+      break;
+    case PlanKind::kSpin:
+      for (std::size_t k = 0; k < o.spin_tilts_rad.size(); ++k) {
+        // Each slope falls towards its own azimuth; the unit at heading h sees the fall line
+        // at (azimuth - h) from its x axis.
+        const double slope = o.spin_tilts_rad[k];
+        const double fall_az = kTwoPi * rng.uniform();
+        for (int h = 0; h < o.spin_headings; ++h) {
+          const double heading = kTwoPi * h / o.spin_headings + jitter();
+          const double rel = fall_az - heading;
+          plan.push_back({heading, TiltAngles{slope * std::cos(rel), slope * std::sin(rel)}});
+        }
       }
       break;
   }

@@ -177,6 +177,21 @@ TEST(OrientationPlan, PlansFollowThePaper) {
   const auto h = make_plan(o);
   ASSERT_EQ(h.size(), 3u);
   EXPECT_EQ(h[2].heading_rad, 0.3);
+  PlanKind k0;
+  // Spin in place on each slope: the tilt keeps the slope's size and turns with the heading.
+  o.kind = PlanKind::kSpin;
+  o.spin_tilts_rad = {0.0, 0.1};
+  o.spin_headings = 4;
+  const auto spin = make_plan(o);
+  ASSERT_EQ(spin.size(), 8u);
+  for (int j = 0; j < 8; ++j) {
+    const auto u = static_cast<std::size_t>(j);
+    EXPECT_NEAR(std::hypot(spin[u].tilt.beta_rad, spin[u].tilt.gamma_rad), j < 4 ? 0.0 : 0.1, 1e-12);
+    EXPECT_NEAR(spin[u].heading_rad, 0.5 * kPi * (j % 4), 1e-12);
+  }
+  // A quarter turn turns the tilt's direction in the unit by a quarter turn the other way.
+  EXPECT_NEAR(spin[5].tilt.beta_rad, spin[4].tilt.gamma_rad, 1e-12);
+  EXPECT_TRUE(parse_plan_kind("spin", k0));
   PlanKind k;
   EXPECT_TRUE(parse_plan_kind("strapdown", k));
   EXPECT_EQ(k, PlanKind::kStrapdown);
