@@ -41,10 +41,15 @@ if(NOT DSS_TARGET_MCU)
   target_link_libraries(dss_sim_catalog PUBLIC dss_sim dss_catalog_host PRIVATE dss_warnings)
 endif()
 
-# Astronomy (firmware path): time scales, Earth orientation (IAU 2006/2000B), a compact Earth
+# Astronomy (firmware path): time scales, the bodies (Earth, Mars, Moon), Earth orientation (IAU 2006/2000B), a compact Earth
 # ephemeris, apparent places and refraction.
 add_library(dss_astro STATIC
   astro/apparent_place.cpp
+  astro/body.cpp
+  astro/body_earth.cpp
+  astro/body_mars.cpp
+  astro/body_moon.cpp
+  astro/mars_time.cpp
   astro/earth_ephemeris.cpp
   astro/earth_orientation.cpp
   astro/fundamental_arguments.cpp

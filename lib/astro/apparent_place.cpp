@@ -33,6 +33,17 @@ Status ApparentPlace::prepare(const UtcTime& utc, const EarthOrientationParams& 
   }
   const LeapSecondTable& table =
       options.leap_seconds != nullptr ? *options.leap_seconds : LeapSecondTable::builtin();
+  const Body& b = astro::body(options.body);
+  if (b.pole != nullptr) {
+    const Status st = prepare_iau_body(b, utc, table);
+    if (st != Status::kOk) return st;
+    diurnal_ = options.diurnal_aberration;
+    lat_rad_ = approx_lat_rad;
+    lon_rad_ = approx_lon_rad;
+    h_m_ = h_m;
+    update_observer_terms();
+    return Status::kOk;
+  }
   JulianDate tt, ut1;
   Status st = utc_to_tt(utc, tt, table);
   if (st != Status::kOk) return st;
@@ -41,6 +52,7 @@ Status ApparentPlace::prepare(const UtcTime& utc, const EarthOrientationParams& 
   EarthOrientation eo;
   st = eo.compute(tt, ut1, eop, options.nutation);
   if (st != Status::kOk) return st;
+  body_ = &b;
   eo_ = eo;
   tt_ = tt;
   ut1_ = ut1;
@@ -51,6 +63,26 @@ Status ApparentPlace::prepare(const UtcTime& utc, const EarthOrientationParams& 
   lon_rad_ = approx_lon_rad;
   h_m_ = h_m;
   update_observer_terms();
+  return Status::kOk;
+}
+
+// An IAU body: C_FI from its pole and prime meridian at TDB (no light time: the observer
+// stands on the body), its centre at TDB; UT1 is not used.
+Status ApparentPlace::prepare_iau_body(const Body& b, const UtcTime& utc,
+                                       const LeapSecondTable& table) {
+  JulianDate tt;
+  const Status st = utc_to_tt(utc, tt, table);
+  if (st != Status::kOk) return st;
+  const JulianDate tdb = tt.plus_seconds(tdb_minus_tt_s(tt));
+  const PoleAngles pole = b.pole(tdb);
+  if (!std::isfinite(pole.ra_rad) || !std::isfinite(pole.dec_rad) || !std::isfinite(pole.w_rad))
+    return Status::kInvalidInput;
+  body_ = &b;
+  eo_.set_iau_rotation(pole_node_matrix(pole), pole.w_rad, b.rotation_rate_rad_per_s);
+  tt_ = tt;
+  ut1_ = tt;
+  earth_ = b.state(tdb);
+  pm_years_ = tdb.days_since_j2000() / kDaysPerJulianYear;
   return Status::kOk;
 }
 
@@ -73,11 +105,12 @@ void ApparentPlace::advance(double dt_s) {
 
 void ApparentPlace::update_observer_terms() {
   // Observer in TIRS -> CIRS, its rotation velocity omega x r there, both to GCRS.
-  const Vec3 r_f = position_f_from_geodetic(kWgs84, lat_rad_, lon_rad_, h_m_);
+  const Vec3 r_f = position_f_from_geodetic(body_->surface, lat_rad_, lon_rad_, h_m_);
   const Vec3 r_t = eo_.polar_motion().transpose() * r_f;
   const double c = std::cos(eo_.era_rad()), s = std::sin(eo_.era_rad());
   const Vec3 r_c(c * r_t.x() - s * r_t.y(), s * r_t.x() + c * r_t.y(), r_t.z());
-  const Vec3 v_c(-kEraRateRadPerS * r_c.y(), kEraRateRadPerS * r_c.x(), 0.0);
+  const double rate = eo_.rotation_rate_rad_per_s();
+  const Vec3 v_c(-rate * r_c.y(), rate * r_c.x(), 0.0);
   const Mat3 c2i_t = eo_.c2i().transpose();
   const Vec3 r_i_m = c2i_t * r_c;
   const Vec3 v_i_mps = diurnal_ ? Vec3(c2i_t * v_c) : Vec3::Zero();

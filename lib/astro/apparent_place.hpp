@@ -1,6 +1,6 @@
 #pragma once
-// Apparent place of catalog stars in the planet frame F_F (ITRS) as seen by an observer on
-// the Earth, airless: space motion to the epoch (with the Roemer delay, as SOFA pmpx), annual
+// Apparent place of catalog stars in the planet frame F_F (ITRS, or the body-fixed frame of
+// another body: docs/bodies.md) as seen by an observer on the body, airless: space motion to the epoch (with the Roemer delay, as SOFA pmpx), annual
 // parallax, light deflection by the Sun (SOFA ldsun), then relativistic aberration for the
 // observer's barycentric velocity (Earth orbit + diurnal rotation; SOFA ab), then C_FI.
 //
@@ -9,6 +9,7 @@
 // instants: Earth rotation advanced about the CIP, everything else held.
 #include <cstdint>
 
+#include "astro/body.hpp"
 #include "astro/earth_ephemeris.hpp"
 #include "astro/earth_orientation.hpp"
 #include "astro/time_scales.hpp"
@@ -41,12 +42,13 @@ struct ApparentPlaceOptions {
   NutationFn nutation = &nutation_iau2000b;
   bool diurnal_aberration = true;  // include the observer's rotation velocity
   const LeapSecondTable* leap_seconds = nullptr;  // nullptr = the built-in table
+  BodyId body = BodyId::kEarth;  // off the Earth the EOP are ignored (docs/bodies.md)
 };
 
 class ApparentPlace {
  public:
   // Full reduction at UTC instant t_utc_us for an observer at geodetic (lat, lon, h) on
-  // WGS 84 (only the diurnal aberration and the geocentric parallax use the position:
+  // the body's reference surface (WGS 84 on the Earth) (only the diurnal aberration and the geocentric parallax use the position:
   // 1 km of error there costs < 0.01 mas). Outputs untouched on failure.
   Status prepare(std::int64_t t_utc_us, const EarthOrientationParams& eop, double approx_lat_rad,
                  double approx_lon_rad, double h_m);
@@ -76,8 +78,10 @@ class ApparentPlace {
     return eo_.rotate_about_cip(v_f, angle_rad);
   }
 
+  const Body& body() const { return *body_; }
   const JulianDate& tt() const { return tt_; }
-  const JulianDate& ut1() const { return ut1_; }
+  const JulianDate& ut1() const { return ut1_; }  // off the Earth: TT (UT1 is the Earth's)
+  // The body's centre (the Earth's on the Earth).
   const EarthState& earth() const { return earth_; }
   // Observer's barycentric velocity in units of c (GCRS axes), and position (au).
   const Vec3& observer_velocity_c() const { return v_c_; }
@@ -85,7 +89,9 @@ class ApparentPlace {
 
  private:
   void update_observer_terms();
+  Status prepare_iau_body(const Body& b, const UtcTime& utc, const LeapSecondTable& table);
 
+  const Body* body_ = &kEarthBody;
   EarthOrientation eo_;
   JulianDate tt_{}, ut1_{};
   EarthState earth_{};

@@ -6,12 +6,7 @@ namespace dss::astro {
 
 namespace {
 
-// Mean Keplerian elements referred to the J2000 ecliptic and equinox, with their rates per
-// Julian century (Standish, "Keplerian elements for approximate positions of the major
-// planets", JPL, valid 1800-2050): a (au), e, I, L, longitude of perihelion, node (deg).
-struct Elements {
-  double a, a_dot, e, e_dot, i, i_dot, l, l_dot, w, w_dot, node, node_dot;
-};
+using Elements = KeplerElements;
 constexpr Elements kEmb{1.00000261, 0.00000562, 0.01671123, -0.00004392, -0.00001531, -0.01294668,
                         100.46457166, 35999.37244981, 102.93768193, 0.32327364, 0.0, 0.0};
 struct Perturber {
@@ -37,8 +32,9 @@ constexpr Perturber kPerturbers[] = {
      1.0 / 19412.24},
 };
 
-// Heliocentric ecliptic position (au) and velocity (au/day) on the osculating-mean ellipse.
-void kepler(const Elements& el, double t, Vec3& pos, Vec3& vel) {
+}  // namespace
+
+void kepler(const KeplerElements& el, double t, Vec3& pos, Vec3& vel) {
   const double a = el.a + el.a_dot * t;
   const double e = el.e + el.e_dot * t;
   const double inc = (el.i + el.i_dot * t) * kRadPerDeg;
@@ -62,6 +58,8 @@ void kepler(const Elements& el, double t, Vec3& pos, Vec3& vel) {
   vel = vxp * px + vyp * py;
 }
 
+namespace {
+
 // Geocentric Moon (ecliptic, J2000 equinox), au and au/day: the main terms of the ELP theory
 // (Meeus, Astronomical Algorithms ch. 47). Only its 1/82.3 share moves the Earth.
 struct MoonTerm {
@@ -82,7 +80,9 @@ constexpr MoonTerm kMoonLat[] = {  // degrees, sine
     {5.128122, 0, 0, 0, 1}, {0.280602, 0, 0, 1, 1}, {0.277693, 0, 0, 1, -1},
     {0.173237, 2, 0, 0, -1}};
 
-void moon(double t, Vec3& pos, Vec3& vel) {
+}  // namespace
+
+void moon_geocentric(double t, Vec3& pos, Vec3& vel) {
   constexpr double kPerDay = kRadPerDeg / kDaysPerJulianCentury;
   const double lp_rate = 481267.88123421, d_rate = 445267.1114034, m_rate = 35999.0502909,
                mp_rate = 477198.8675055, f_rate = 483202.0175233;
@@ -124,34 +124,41 @@ void moon(double t, Vec3& pos, Vec3& vel) {
                                 cb * dlat);
 }
 
-constexpr double kEarthMoonMassRatio = 81.30056;
+namespace {
 constexpr double kObliquityJ2000Rad = 84381.406 * kRadPerArcsec;
+}  // namespace
 
 Vec3 ecliptic_to_equatorial(const Vec3& v) {
   const double c = std::cos(kObliquityJ2000Rad), s = std::sin(kObliquityJ2000Rad);
   return Vec3(v.x(), c * v.y() - s * v.z(), s * v.y() + c * v.z());
 }
 
-}  // namespace
+void emb_heliocentric(double t, Vec3& pos, Vec3& vel) { kepler(kEmb, t, pos, vel); }
 
-EarthState earth_state(const JulianDate& tdb) {
-  const double t = tdb.centuries_since_j2000();
-  Vec3 emb_p, emb_v, moon_p, moon_v;
-  kepler(kEmb, t, emb_p, emb_v);
-  moon(t, moon_p, moon_v);
-  const double f = 1.0 / (1.0 + kEarthMoonMassRatio);
-  const Vec3 earth_p = emb_p - f * moon_p;
-  const Vec3 earth_v = emb_v - f * moon_v;
+void sun_barycentric(double t, Vec3& sun_p, Vec3& sun_v) {
   // The Sun about the barycentre: minus the mass-weighted heliocentric planets.
   double mass_sum = 1.0;
   for (const Perturber& p : kPerturbers) mass_sum += p.mass_ratio;
-  Vec3 sun_p = Vec3::Zero(), sun_v = Vec3::Zero();
+  sun_p = Vec3::Zero();
+  sun_v = Vec3::Zero();
   for (const Perturber& p : kPerturbers) {
     Vec3 pp, pv;
     kepler(p.el, t, pp, pv);
     sun_p -= (p.mass_ratio / mass_sum) * pp;
     sun_v -= (p.mass_ratio / mass_sum) * pv;
   }
+}
+
+EarthState earth_state(const JulianDate& tdb) {
+  const double t = tdb.centuries_since_j2000();
+  Vec3 emb_p, emb_v, moon_p, moon_v;
+  kepler(kEmb, t, emb_p, emb_v);
+  moon_geocentric(t, moon_p, moon_v);
+  const double f = 1.0 / (1.0 + kEarthMoonMassRatio);
+  const Vec3 earth_p = emb_p - f * moon_p;
+  const Vec3 earth_v = emb_v - f * moon_v;
+  Vec3 sun_p, sun_v;
+  sun_barycentric(t, sun_p, sun_v);
   EarthState s;
   s.pos_helio_au = ecliptic_to_equatorial(earth_p);
   s.pos_bary_au = ecliptic_to_equatorial(earth_p + sun_p);

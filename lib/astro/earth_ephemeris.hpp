@@ -24,4 +24,26 @@ struct EarthState {
 // At TDB (TT is fine: the difference is below 2 ms).
 EarthState earth_state(const JulianDate& tdb);
 
+// The pieces, for the other bodies (docs/bodies.md). t: Julian centuries of TDB since J2000.0;
+// ecliptic functions give J2000 ecliptic and equinox, au and au/day.
+
+// Mean Keplerian elements referred to the J2000 ecliptic and equinox, with their rates per
+// Julian century (Standish, "Keplerian elements for approximate positions of the major
+// planets", JPL, valid 1800-2050): a (au), e, I, L, longitude of perihelion, node (deg).
+struct KeplerElements {
+  double a, a_dot, e, e_dot, i, i_dot, l, l_dot, w, w_dot, node, node_dot;
+};
+// Heliocentric ecliptic position and velocity on the osculating-mean ellipse.
+void kepler(const KeplerElements& el, double t, Vec3& pos, Vec3& vel);
+// The Earth-Moon barycentre about the Sun.
+void emb_heliocentric(double t, Vec3& pos, Vec3& vel);
+// The Sun about the solar-system barycentre (reflex of Venus to Neptune).
+void sun_barycentric(double t, Vec3& pos, Vec3& vel);
+// The geocentric Moon: the main terms of the ELP theory (Meeus, Astronomical Algorithms ch. 47).
+void moon_geocentric(double t, Vec3& pos, Vec3& vel);
+// J2000 ecliptic -> ICRS axes (the J2000 obliquity; the frame bias is far below these series).
+Vec3 ecliptic_to_equatorial(const Vec3& v);
+
+inline constexpr double kEarthMoonMassRatio = 81.30056;
+
 }  // namespace dss::astro

@@ -114,8 +114,19 @@ Status EarthOrientation::compute(const JulianDate& tt, const JulianDate& ut1,
   c2i_ = c2i_from_xys(cip_.x, cip_.y, cip_.s);
   w_ = polar_motion_matrix(eop.xp_rad, eop.yp_rad, tio_locator_s_prime(tt));
   era_rad_ = earth_rotation_angle(ut1);
+  rate_rad_per_s_ = kEraRateRadPerS;
   c_fi_ = w_ * rot3(era_rad_) * c2i_;
   return Status::kOk;
+}
+
+void EarthOrientation::set_iau_rotation(const Mat3& node_matrix, double w_rad, double rate_rad_per_s) {
+  cip_ = CipCoordinates{};
+  c2i_ = node_matrix;
+  w_ = Mat3::Identity();
+  era_rad_ = std::fmod(w_rad, kTwoPi);
+  if (era_rad_ < 0.0) era_rad_ += kTwoPi;
+  rate_rad_per_s_ = rate_rad_per_s;
+  c_fi_ = rot3(era_rad_) * c2i_;
 }
 
 Mat3 EarthOrientation::cip_rotation(double angle_rad) const {
@@ -130,11 +141,11 @@ Vec3 EarthOrientation::rotate_about_cip(const Vec3& v_f, double angle_rad) const
 }
 
 Mat3 EarthOrientation::c_fi_advanced(double dt_s) const {
-  return w_ * rot3(era_rad_ + kEraRateRadPerS * dt_s) * c2i_;
+  return w_ * rot3(era_rad_ + rate_rad_per_s_ * dt_s) * c2i_;
 }
 
 void EarthOrientation::advance(double dt_s) {
-  era_rad_ = std::fmod(era_rad_ + kEraRateRadPerS * dt_s, kTwoPi);
+  era_rad_ = std::fmod(era_rad_ + rate_rad_per_s_ * dt_s, kTwoPi);
   if (era_rad_ < 0.0) era_rad_ += kTwoPi;
   c_fi_ = w_ * rot3(era_rad_) * c2i_;
 }

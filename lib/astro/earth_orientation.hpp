@@ -67,6 +67,10 @@ class EarthOrientation {
   // Full reduction at (TT, UT1). Fails on non-finite input (then nothing changes).
   Status compute(const JulianDate& tt, const JulianDate& ut1, const EarthOrientationParams& eop,
                  NutationFn nutation = &nutation_iau2000b);
+  // Another body's IAU rotation (astro/body.hpp) in the same shape: C_FI = R3(W) N with
+  // N = R1(90 deg - delta0) R3(90 deg + alpha0) in place of Q and no polar motion; the fast
+  // path then turns W at rate_rad_per_s about the body's pole (F_F z).
+  void set_iau_rotation(const Mat3& node_matrix, double w_rad, double rate_rad_per_s);
 
   // GCRS -> ITRS.
   const Mat3& c_fi() const { return c_fi_; }
@@ -75,6 +79,8 @@ class EarthOrientation {
   // TIRS -> ITRS (polar motion, held by the fast path).
   const Mat3& polar_motion() const { return w_; }
   double era_rad() const { return era_rad_; }
+  // The rotation angle's rate (rad per SI second): the ERA's, or the body's dW/dt.
+  double rotation_rate_rad_per_s() const { return rate_rad_per_s_; }
   const CipCoordinates& cip() const { return cip_; }
 
   // Unit CIP axis in F_F (ITRS): the axis the fast path turns about.
@@ -98,6 +104,7 @@ class EarthOrientation {
   Mat3 w_ = Mat3::Identity();
   CipCoordinates cip_{};
   double era_rad_ = 0.0;
+  double rate_rad_per_s_ = kEraRateRadPerS;
 };
 
 }  // namespace dss::astro

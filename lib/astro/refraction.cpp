@@ -36,6 +36,12 @@ void refraction_constants(const Atmosphere& atm, double& a_rad, double& b_rad) {
   b_rad = -gamma * (beta - gamma / 2.0);
 }
 
+void mars_refraction_constants(const Atmosphere& atm, double& a_rad, double& b_rad) {
+  constexpr double kScaleHeightM = 11000.0, kMeanRadiusM = 3389500.0;
+  a_rad = 441e-6 * (atm.pressure_hpa / 1013.25) * (273.15 / (atm.temp_c + 273.15));
+  b_rad = -a_rad * (kScaleHeightM / kMeanRadiusM - 0.5 * a_rad);
+}
+
 double bennett_refraction_rad(double apparent_elevation_rad, const Atmosphere& atm) {
   if (!(atm.pressure_hpa > 0.0)) return 0.0;
   const double h_deg = std::fmax(apparent_elevation_rad * kDegPerRad, -1.0);
@@ -50,6 +56,8 @@ double bennett_refraction_rad(double apparent_elevation_rad, const Atmosphere& a
 Refraction::Refraction(const Atmosphere& atm) : atm_(atm) {
   active_ = atm.pressure_hpa > 0.0 && std::isfinite(atm.pressure_hpa);
   if (active_ && atm.model == RefractionModel::kRefco) refraction_constants(atm, a_rad_, b_rad_);
+  if (active_ && atm.model == RefractionModel::kMarsCo2)
+    mars_refraction_constants(atm, a_rad_, b_rad_);
 }
 
 double Refraction::from_observed_zenith_rad(double z_obs_rad) const {

@@ -12,6 +12,7 @@ namespace dss::astro {
 enum class RefractionModel : std::uint8_t {
   kRefco,    // A tan z + B tan^3 z, A/B as SOFA refco
   kBennett,  // Bennett (1982) with the Meeus pressure/temperature factor
+  kMarsCo2,  // A tan z + B tan^3 z for Mars's CO2 (docs/bodies.md); rh, wavelength ignored
 };
 
 struct Atmosphere {
@@ -24,6 +25,10 @@ struct Atmosphere {
 
 // SOFA/ERFA refco: A, B in radians.
 void refraction_constants(const Atmosphere& atm, double& a_rad, double& b_rad);
+
+// The CO2 constants of Mars (docs/bodies.md): A = n - 1 = 441e-6 (P / 1013.25 hPa)
+// (273.15 K / T), B = -A (H / r - A / 2) with H = 11 km, r = 3389.5 km.
+void mars_refraction_constants(const Atmosphere& atm, double& a_rad, double& b_rad);
 
 // Bennett's refraction R (rad) for an apparent (observed) elevation.
 double bennett_refraction_rad(double apparent_elevation_rad, const Atmosphere& atm);

@@ -40,10 +40,16 @@ void FixPipeline::Slot::merge(const Slot& o) {
 
 Status FixPipeline::configure(const PipelineConfig& config) {
   if (!noise_valid(config.noise)) return Status::kInvalidInput;
+  if (!astro::body_id_valid(static_cast<std::uint8_t>(config.body))) return Status::kInvalidInput;
+  const astro::Body& b = astro::body(config.body);
+  if (b.atmosphere == astro::AtmosphereKind::kNone && config.atmosphere.pressure_hpa != 0.0)
+    return Status::kInvalidInput;
   config_ = config;
+  if (b.atmosphere == astro::AtmosphereKind::kCarbonDioxide)
+    config_.atmosphere.model = astro::RefractionModel::kMarsCo2;
   var_star_ = config.noise.sigma_star_rad * config.noise.sigma_star_rad;
   var_weight_ = var_star_ > 0.0 ? var_star_ : 1.0;  // the sums' weights need a scale
-  refraction_ = astro::Refraction(config.atmosphere);
+  refraction_ = astro::Refraction(config_.atmosphere);
   thresholds_.configure(config.integrity.p_false_alarm);
   missed_ = MissedDetection{};
   astro_valid_ = false;
@@ -98,6 +104,7 @@ bool FixPipeline::prepare_astronomy(const astro::UtcTime& t_eval) {
   options.nutation = config_.nutation;
   options.diurnal_aberration = config_.diurnal_aberration;
   options.leap_seconds = config_.leap_seconds;
+  options.body = config_.body;
   if (apparent_.prepare(t_eval, eop, observer_lat_rad_, observer_lon_rad_, config_.h_m, options) !=
       Status::kOk) {
     astro_valid_ = false;
@@ -305,8 +312,8 @@ void FixPipeline::fill_slot(Slot& slot, RowMask use, const FrameOutcome& outcome
   const Vec3 g = (h_inv * slot.ne.b).normalized();
   const GeoAngles ll = lat_lon_from_gravity_f(g);
   const Mat3 c_ft = c_ft_from_lat_lon(ll.lat_rad, ll.lon_rad);
-  const Vec3 north_m = meridian_radius_m(kWgs84, ll.lat_rad) * c_ft.col(0);
-  const Vec3 east_m = prime_vertical_radius_m(kWgs84, ll.lat_rad) * c_ft.col(1);
+  const Vec3 north_m = meridian_radius_m(surface(), ll.lat_rad) * c_ft.col(0);
+  const Vec3 east_m = prime_vertical_radius_m(surface(), ll.lat_rad) * c_ft.col(1);
   const int dof = popcount(use) - solve_parameters(config_.unit_norm);
   const FaultBound fb = fault_bound(rows_, use, var_star_, h_inv, north_m, east_m,
                                     config_.integrity, pool_frames, thresholds_.threshold(dof),
@@ -362,7 +369,11 @@ void FixPipeline::to_geodetic(Fix& fix) const {
   double lon = wrap_pi(astronomic.lon_rad - config_.eta_rad / std::cos(lat));
   double lat_out = lat + config_.dphi_rad;  // eq. 55, after the deflection
   fold_over_pole(lat_out, lon);             // within |xi| + |dphi| of a pole
-  fix.lat_rad = lat_out;
+  fix.lat_planetographic_rad = lat_out;
+  const astro::Body& b = astro::body(config_.body);
+  fix.lat_rad = b.planetocentric_latitude
+                    ? astro::planetocentric_from_planetographic_rad(b.surface, lat_out, config_.h_m)
+                    : lat_out;
   fix.lon_rad = lon;
 }
 
@@ -401,7 +412,7 @@ Fix FixPipeline::solve_pool() {
   }
   fix.g_f = sol.g_f;
   fix.condition = sol.condition;
-  fix.cov = project_covariance(gravity_covariance(total.cov_middle, sol, config_.noise), sol.g_f, kWgs84);
+  fix.cov = project_covariance(gravity_covariance(total.cov_middle, sol, config_.noise), sol.g_f, surface());
   fix.rms_residual_rad =
       std::sqrt(std::fmax(0.0, var_weight_ * total.weighted.cost(sol.g_f)) / fix.n_stars);
   // The weights of the sums are 1 / (sigma_s^2 (1 - gamma^2)): sigma_s^2 w e^2 is the squared
@@ -417,8 +428,8 @@ Fix FixPipeline::solve_pool() {
     } else {
       const Mat3 c_ft = c_ft_from_lat_lon(ll.lat_rad, ll.lon_rad);
       Eigen::Matrix<double, 3, 2> e;
-      e.col(0) = meridian_radius_m(kWgs84, ll.lat_rad) * c_ft.col(0);
-      e.col(1) = prime_vertical_radius_m(kWgs84, ll.lat_rad) * c_ft.col(1);
+      e.col(0) = meridian_radius_m(surface(), ll.lat_rad) * c_ft.col(0);
+      e.col(1) = prime_vertical_radius_m(surface(), ll.lat_rad) * c_ft.col(1);
       const Eigen::Matrix<double, 3, 2> x = sol.normal_inverse * e;
       for (int k = 0; k < n_slots_; ++k) {
         if (k == skip) continue;

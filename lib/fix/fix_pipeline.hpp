@@ -9,7 +9,9 @@
 //   (normal equations, covariance terms, test terms: all 3 x 3) added to the pool;
 //   per pool: the test across frames (inclinometer blocks), the solve (eq. 25 or 17-22), the
 //   covariance (eq. 46-52 plus the floor), the protection level, astronomic -> geodetic
-//   (phi = Phi - xi, lambda = Lambda - eta / cos phi), the latitude bias dphi, the pole fold.
+//   (phi = Phi - xi, lambda = Lambda - eta / cos phi), the latitude bias dphi, the pole fold,
+//   and on a body that reports planetocentric latitudes (Mars, the Moon: docs/bodies.md) the
+//   planetocentric latitude of the observer at h_m.
 // Catalog lookup and identification stay with the caller (on-board table or host catalog): it
 // hands each star's place to add_star. Allocation-free; O(1) memory in the number of frames.
 #include <array>
@@ -50,6 +52,10 @@ struct PipelineConfig {
   bool diurnal_aberration = true;
   astro::NutationFn nutation = &astro::nutation_iau2000b;
   const astro::LeapSecondTable* leap_seconds = nullptr;  // nullptr: the built-in table
+  // The body (docs/bodies.md): its orientation, ephemeris, surface and air. Off the Earth the
+  // EOP are ignored; on Mars the refraction model is the CO2 one; an airless body refuses a
+  // nonzero pressure (configure: kInvalidInput).
+  astro::BodyId body = astro::BodyId::kEarth;
 };
 
 // A fix as the pipeline gives it (the firmware and the host format it their own way).
@@ -59,7 +65,9 @@ struct Fix {
   Status solve_status = Status::kNoData;
   Integrity integrity = Integrity::kNotSolved;
   Vec3 g_f = Vec3::Zero();
+  // Geodetic on the Earth; planetocentric (of the observer at h_m) on Mars and the Moon.
   double lat_rad = 0.0, lon_rad = 0.0;
+  double lat_planetographic_rad = 0.0;  // of the ellipsoid normal (the geodetic latitude)
   FixCovariance cov;
   double condition = 0.0;
   double rms_residual_rad = 0.0;
@@ -142,6 +150,7 @@ class FixPipeline {
   Slot pool_total(int skip) const;
   bool test_pool(Fix& fix, int& skip);
   void to_geodetic(Fix& fix) const;
+  const Ellipsoid& surface() const { return astro::body(config_.body).surface; }
 
   PipelineConfig config_{};
   double var_star_ = 0.0, var_weight_ = 1.0;
