@@ -46,6 +46,19 @@ bool parse_integrity(const json& root, FieldReader& in, Config& c) {
   return true;
 }
 
+// "deflection": fixed xi, eta (arcsec), or "source": "model" (docs/gravity.md), not both.
+bool parse_deflection(const json& o, FieldReader& in, Config& c) {
+  if (!in.number_into(o, "deflection", "xi_arcsec", c.xi_arcsec) ||
+      !in.number_into(o, "deflection", "eta_arcsec", c.eta_arcsec))
+    return false;
+  std::optional<std::string> source;
+  if (!in.string(o, "deflection", "source", source)) return false;
+  c.deflection_from_model = source && *source == "model";
+  if (c.deflection_from_model && (o.contains("xi_arcsec") || o.contains("eta_arcsec")))
+    return in.fail("deflection.source", "deflection: give xi_arcsec and eta_arcsec, or source \"model\", not both");
+  return true;
+}
+
 bool parse_object(const json& root, FieldReader& in, Config& c) {
   if (!in.known_keys(root, "")) return false;
   double m[9];
@@ -61,9 +74,7 @@ bool parse_object(const json& root, FieldReader& in, Config& c) {
   }
   const json* o = nullptr;
   if (!in.object(root, "", "deflection", o)) return false;
-  if (o && (!in.number_into(*o, "deflection", "xi_arcsec", c.xi_arcsec) ||
-            !in.number_into(*o, "deflection", "eta_arcsec", c.eta_arcsec)))
-    return false;
+  if (o && !parse_deflection(*o, in, c)) return false;
   if (!in.object(root, "", "calibration", o)) return false;
   if (o) {
     const std::string p = "calibration";

@@ -19,6 +19,8 @@ struct Config {
   Mat3 c_sa = Mat3::Identity();  // F_A -> F_S ("c_sa" is row-major in the file)
   double xi_arcsec = 0.0;        // deflection of the vertical, north
   double eta_arcsec = 0.0;       //   and east
+  // "deflection": {"source": "model"}: the body's gravity model at each fix instead (docs/gravity.md)
+  bool deflection_from_model = false;
   InclinometerCalibration incl;  // calibration r_x, r_y, S, K_S, K_Z, T_cal_c
   double dt_s = 0.0;             // calibration timing offset (true - stamped)
   double dphi_rad = 0.0;         // calibration latitude bias (reported = solved + dphi)

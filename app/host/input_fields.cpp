@@ -66,6 +66,8 @@ std::vector<InputField> make_config_fields() {
   t.push_back(obj("deflection", "deflection of the vertical"));
   t.push_back(num("deflection.xi_arcsec", "arcsec", defl[0], kFirmware, "north component"));
   t.push_back(num("deflection.eta_arcsec", "arcsec", defl[1], kFirmware, "east component"));
+  t.push_back({"deflection.source", FieldKind::kString, 0, "", 0, 0, "fixed|model", "host",
+               "model: the body's gravity model at each fix, with its uncertainty (docs/gravity.md)"});
   t.push_back(obj("calibration", "inclinometer and timing calibration (docs/calibration.md)"));
   t.push_back(arr("calibration.r_x", 3, "rad", cal[0], kFirmware, "x-axis misalignment"));
   t.push_back(arr("calibration.r_y", 3, "rad", cal[3], kFirmware, "y-axis misalignment"));

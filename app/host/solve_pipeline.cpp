@@ -63,6 +63,24 @@ SolveSession::SolveSession(const Config& config, const PipelineOptions& options)
   configured_ = pipeline_.configure(pipeline_config(config, options)) == Status::kOk;
 }
 
+void SolveSession::apply_deflection_model(fix::Fix& f) {
+  // The deflection varies over kilometres, the fix moves by the deflection (at most a few km):
+  // a few rounds settle it far below a millimetre.
+  constexpr int kRounds = 4;
+  constexpr double kSettledRad = 1e-11;
+  DeflectionAtFix d;
+  for (int k = 0; k < kRounds; ++k) {
+    d = options_.deflection_model(f.lat_rad, f.lon_rad, options_.h_m, f.t);
+    const double lat0 = f.lat_rad, lon0 = f.lon_rad;
+    pipeline_.set_deflection(d.xi_rad, d.eta_rad);
+    pipeline_.to_geodetic(f);
+    if (std::fabs(f.lat_rad - lat0) < kSettledRad && std::fabs(wrap_pi(f.lon_rad - lon0)) < kSettledRad) break;
+  }
+  f.cov.cov_north_east_m2(0, 0) += d.sigma_north_m * d.sigma_north_m;
+  f.cov.cov_north_east_m2(1, 1) += d.sigma_east_m * d.sigma_east_m;
+  f.cov.sigma_geo_m = std::sqrt(f.cov.cov_north_east_m2.trace());
+}
+
 bool SolveSession::feed(const ObservationFrame& f, int pool_frames, PipelineCounters& counters,
                         std::optional<Mat3>& c_fs, std::string& error) {
   const std::string where = "line " + std::to_string(f.line) + ": ";
@@ -126,8 +144,9 @@ FixRecord SolveSession::solve(std::span<const ObservationFrame* const> frames, P
     if (k == 0) g_a_first = pipeline_.gravity_a();
   }
   if (counters) *counters = pc;
-  const fix::Fix f = pipeline_.solve_pool();
+  fix::Fix f = pipeline_.solve_pool();
   pipeline_.reset_pool();
+  if (f.valid && options_.deflection_model) apply_deflection_model(f);
   rec.n_excluded = f.n_excluded;
   rec.integrity = fix::to_string(f.integrity);
   if (!f.valid) {

@@ -27,6 +27,16 @@ struct StarLookupQuery {
 };
 using StarLookup = std::function<std::optional<astro::StarPlace>(const StarLookupQuery&)>;
 
+// A deflection of the vertical evaluated at a fix (the body's gravity model, docs/gravity.md):
+// xi, eta and the model's uncertainty on the ground, which enters the fix's covariance.
+struct DeflectionAtFix {
+  double xi_rad = 0.0, eta_rad = 0.0;
+  double sigma_north_m = 0.0, sigma_east_m = 0.0;
+};
+// At the fix's latitude (the body's convention), longitude, height and time.
+using DeflectionAtSite = std::function<DeflectionAtFix(double lat_rad, double lon_rad, double h_m,
+                                                       const astro::UtcTime& t)>;
+
 struct PipelineOptions {
   astro::NutationFn nutation = &astro::nutation_iau2000b;
   bool unit_norm = false;        // exact unit-norm solve instead of eq. 25
@@ -36,6 +46,9 @@ struct PipelineOptions {
   double h_m = 0.0;              // observer height for the diurnal aberration
   // Leap seconds (TAI - UTC); nullptr = the built-in table.
   const astro::LeapSecondTable* leap_seconds = nullptr;
+  // "deflection": {"source": "model"}: evaluated at each solved fix (iterated to its position);
+  // empty: the configuration's fixed xi, eta.
+  DeflectionAtSite deflection_model;
 };
 
 struct PipelineCounters {
@@ -57,6 +70,7 @@ class SolveSession {
   const fix::FixPipeline& pipeline() const { return pipeline_; }
 
  private:
+  void apply_deflection_model(fix::Fix& f);
   bool feed(const ObservationFrame& f, int pool_frames, PipelineCounters& counters,
             std::optional<Mat3>& c_fs, std::string& error);
   Config config_;

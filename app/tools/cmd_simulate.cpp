@@ -20,6 +20,7 @@
 #include "sim/orientation_plan.hpp"
 #include "sim/random.hpp"
 #include "sim/scene_simulator.hpp"
+#include "tools/deflection_source.hpp"
 #include "tools/output_file.hpp"
 #include "tools/progress_bar.hpp"
 #include "tools/shared_options.hpp"
@@ -180,8 +181,20 @@ int run_simulate(int argc, char** argv) {
   }
 
   sim::SceneConfig scene;
-  scene.lat_rad = lat_deg * kRadPerDeg;
-  scene.lon_rad = lon_deg * kRadPerDeg;
+  // The plumb line the sensors see: the site's astronomic vertical under the configured
+  // deflection (fixed, or the body's gravity model at the site and start time).
+  double xi_rad = cfg.xi_arcsec * kRadPerArcsec, eta_rad = cfg.eta_arcsec * kRadPerArcsec;
+  if (cfg.deflection_from_model) {
+    const auto model = load_configured_deflection(cfg, error);
+    if (!model) {
+      std::fprintf(stderr, "dss simulate: %s\n", error.c_str());
+      return kExitRejected;
+    }
+    const host::DeflectionAtFix d = deflection_at_site(model)(lat_deg * kRadPerDeg, lon_deg * kRadPerDeg, h_m, t0);
+    xi_rad = d.xi_rad;
+    eta_rad = d.eta_rad;
+  }
+  astronomic_site(lat_deg * kRadPerDeg, lon_deg * kRadPerDeg, xi_rad, eta_rad, scene.lat_rad, scene.lon_rad);
   scene.h_m = h_m;
   scene.c_sa = cfg.c_sa;
   scene.calibration.incl = cfg.incl;

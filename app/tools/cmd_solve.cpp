@@ -15,6 +15,7 @@
 #include "host/leap_seconds_file.hpp"
 #include "host/observation_log.hpp"
 #include "host/solve_pipeline.hpp"
+#include "tools/deflection_source.hpp"
 #include "tools/output_file.hpp"
 #include "tools/shared_options.hpp"
 #include "tools/subcommands.hpp"
@@ -145,6 +146,15 @@ int run_solve(int argc, char** argv) {
   options.fast_path_max_s = fast_path_max_s;
   options.h_m = height_m;
   options.leap_seconds = &leap_table;
+  if (config.deflection_from_model) {
+    std::string error;
+    const auto model = load_configured_deflection(config, error);
+    if (!model) {
+      std::fprintf(stderr, "dss solve: %s\n", error.c_str());
+      return kExitRejected;
+    }
+    options.deflection_model = deflection_at_site(model);
+  }
   host::CatalogLookup catalog(identify_tolerance_arcsec * kRadPerArcsec);
   options.lookup = catalog.function();
 

@@ -20,6 +20,7 @@
 #include "protocol/frame.hpp"
 #include "protocol/messages.hpp"
 #include "protocol/settings.hpp"
+#include "tools/command_link.hpp"
 #include "tools/port_spec.hpp"
 #include "tools/output_file.hpp"
 #include "tools/subcommands.hpp"
@@ -28,7 +29,6 @@ namespace dss::tools {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
 using nlohmann::ordered_json;
 
 ordered_json to_json(const protocol::CalibrationSettings& s) {
@@ -42,113 +42,6 @@ ordered_json to_json(const protocol::CalibrationSettings& s) {
   j["K_Z"] = {s.k_zero_rad_per_c[0], s.k_zero_rad_per_c[1]};
   j["T_cal_c"] = s.t_cal_c;
   return j;
-}
-
-// The command link: frames out, checked frames in (FIX/STATUS and others skipped by callers).
-class Link {
- public:
-  explicit Link(hal::ISerialPort& port) : port_(port) {}
-
-  bool send(std::uint8_t id, const std::uint8_t* payload, std::size_t n, std::uint16_t& seq) {
-    std::uint8_t wire[protocol::kMaxWireSize];
-    seq = seq_++;
-    const std::size_t k = protocol::encode_frame(id, seq, payload, n, wire, sizeof wire);
-    std::size_t off = 0;
-    const auto deadline = Clock::now() + std::chrono::seconds(2);
-    while (off < k) {
-      const hal::IoResult r = port_.write(std::span<const std::uint8_t>(wire + off, k - off));
-      if (r.ok()) off += r.count;
-      else if (r.status != hal::IoStatus::kWouldBlock && r.status != hal::IoStatus::kDisconnected) return false;
-      if (off < k) {
-        if (Clock::now() > deadline) return false;
-        std::this_thread::sleep_for(std::chrono::milliseconds(1));
-      }
-    }
-    return true;
-  }
-
-  // Waits for the next checked frame until `deadline`; false on timeout.
-  bool next(protocol::Frame& out, Clock::time_point deadline) {
-    while (Clock::now() < deadline) {
-      while (pos_ < len_) {
-        if (rx_.push(buf_[pos_++]) == protocol::RxEvent::kFrame) {
-          // Copy: the receiver's payload is valid only until its next push.
-          const protocol::Frame& f = rx_.frame();
-          payload_.assign(f.payload, f.payload + f.payload_size);
-          out = f;
-          out.payload = payload_.data();
-          return true;
-        }
-      }
-      const hal::IoResult r = port_.read(std::span<std::uint8_t>(buf_, sizeof buf_));
-      if (r.ok() && r.count > 0) {
-        pos_ = 0;
-        len_ = r.count;
-      } else {
-        std::this_thread::sleep_for(std::chrono::milliseconds(1));
-      }
-    }
-    return false;
-  }
-
- private:
-  hal::ISerialPort& port_;
-  std::uint16_t seq_ = 0x4000;
-  protocol::FrameReceiver rx_;
-  std::uint8_t buf_[512];
-  std::size_t pos_ = 0, len_ = 0;
-  std::vector<std::uint8_t> payload_;
-};
-
-struct Reply {
-  bool ack = false;
-  protocol::AckMessage ack_msg;
-  protocol::NakMessage nak_msg;
-};
-
-// Sends a command and waits for its ACK or NAK (matched by id and sequence), with retries.
-std::optional<Reply> command(Link& link, std::uint8_t id, const std::uint8_t* p, std::size_t n,
-                             double timeout_s, int attempts) {
-  for (int a = 0; a < attempts; ++a) {
-    std::uint16_t seq = 0;
-    if (!link.send(id, p, n, seq)) return std::nullopt;
-    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                             std::chrono::duration<double>(timeout_s));
-    protocol::Frame f;
-    while (link.next(f, deadline)) {
-      Reply r;
-      if (f.message_id == protocol::kMsgAck && protocol::decode_ack(f.payload, f.payload_size, r.ack_msg) &&
-          r.ack_msg.command_id == id && r.ack_msg.command_sequence == seq) {
-        r.ack = true;
-        return r;
-      }
-      if (f.message_id == protocol::kMsgNak && protocol::decode_nak(f.payload, f.payload_size, r.nak_msg) &&
-          r.nak_msg.command_id == id && r.nak_msg.command_sequence == seq) {
-        return r;
-      }
-    }
-    std::fprintf(stderr, "dss upload-calibration: no reply to command 0x%02x (attempt %d of %d)\n",
-                 id, a + 1, attempts);
-  }
-  return std::nullopt;
-}
-
-// GET_SETTINGS and the SETTINGS reply.
-std::optional<protocol::Settings> read_back(Link& link, double timeout_s, int attempts) {
-  for (int a = 0; a < attempts; ++a) {
-    std::uint16_t seq = 0;
-    if (!link.send(protocol::kCmdGetSettings, nullptr, 0, seq)) return std::nullopt;
-    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                             std::chrono::duration<double>(timeout_s));
-    protocol::Frame f;
-    while (link.next(f, deadline)) {
-      protocol::Settings s;
-      if (f.message_id == protocol::kMsgSettings && protocol::read_settings(f.payload, f.payload_size, s)) {
-        return s;
-      }
-    }
-  }
-  return std::nullopt;
 }
 
 // The next STATUS message (the firmware sends one a second), for its calibration flag.
@@ -239,7 +132,7 @@ int run_upload_calibration(int argc, char** argv) {
   Link link(opened->port());
   std::fprintf(stderr, "dss upload-calibration: sending SET_CALIBRATION to %s\n", port_spec.c_str());
   const std::optional<Reply> reply =
-      command(link, protocol::kCmdSetCalibration, payload, n, timeout_s, attempts);
+      command(link, protocol::kCmdSetCalibration, payload, n, timeout_s, attempts, "dss upload-calibration");
   if (!reply) {
     std::fprintf(stderr, "dss upload-calibration: the firmware did not answer\n");
     return 1;

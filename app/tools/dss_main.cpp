@@ -22,6 +22,8 @@ constexpr Subcommand kSubcommands[] = {
      dss::tools::run_simulate},
     {"decode", "decode the firmware's frame stream (FILE or -) into fix and status lines",
      dss::tools::run_decode},
+    {"deflection", "the deflection of the vertical and geoid height at a site (Earth, Mars, Moon), or a grid",
+     dss::tools::run_deflection},
     {"solve", "solve an observation log for position (fix lines on stdout)",
      dss::tools::run_solve},
     {"calibrate", "fit the 14-parameter calibration at a known site (JSON out, report on stderr)",

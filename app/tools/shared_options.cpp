@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
+#include <vector>
 
 #include "host/observation_log.hpp"
 #include "protocol/settings.hpp"
@@ -163,19 +164,20 @@ CLI::Option* add_seed_option(CLI::App& app, std::uint64_t& seed) {
       ->capture_default_str();
 }
 
-CLI::Option* add_body_option(CLI::App& app, std::string& body) {
-  std::string known;
-  for (const std::string_view b : kKnownBodies) known += (known.empty() ? "" : ", ") + std::string(b);
-  body = std::string(kKnownBodies[0]);
+CLI::Option* add_body_option(CLI::App& app, std::string& body, std::span<const std::string_view> known) {
+  std::string names;
+  for (const std::string_view b : known) names += (names.empty() ? "" : ", ") + std::string(b);
+  body = std::string(known.front());
+  const std::vector<std::string_view> bodies(known.begin(), known.end());
   const CLI::Validator is_known(
-      [known](std::string& value) -> std::string {
-        for (const std::string_view b : kKnownBodies) {
+      [names, bodies](std::string& value) -> std::string {
+        for (const std::string_view b : bodies) {
           if (value == b) return "";
         }
-        return "unknown body '" + value + "' (known: " + known + ")";
+        return "unknown body '" + value + "' (known: " + names + ")";
       },
       "BODY", "known body");
-  return app.add_option("--body", body, "the body the site is on (known: " + known + ")")
+  return app.add_option("--body", body, "the body the site is on (an unknown one is refused, naming the known)")
       ->check(is_known)
       ->capture_default_str();
 }

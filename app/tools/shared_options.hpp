@@ -5,6 +5,7 @@
 // `cli.shared_options_agree` compares every subcommand's --help).
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -80,8 +81,10 @@ void add_noise_options(CLI::App& app, Noise& noise);
 
 CLI::Option* add_seed_option(CLI::App& app, std::uint64_t& seed);
 
-// --body NAME: one of kKnownBodies; anything else is a usage error naming them.
-CLI::Option* add_body_option(CLI::App& app, std::string& body);
+// --body NAME: one of `known` (the first is the default); anything else is a usage error naming
+// them. The help text is the same for every command (the known bodies differ by command).
+CLI::Option* add_body_option(CLI::App& app, std::string& body,
+                             std::span<const std::string_view> known = kKnownBodies);
 
 // --epoch ISO8601 (UTC, ...Z), with extra names a command kept (e.g. "--start").
 struct Epoch {

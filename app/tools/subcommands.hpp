@@ -7,6 +7,7 @@ int run_demo(int argc, char** argv);
 int run_montecarlo(int argc, char** argv);
 int run_simulate(int argc, char** argv);
 int run_decode(int argc, char** argv);
+int run_deflection(int argc, char** argv);
 int run_solve(int argc, char** argv);
 int run_calibrate(int argc, char** argv);
 int run_upload_calibration(int argc, char** argv);

@@ -123,6 +123,15 @@ class FixPipeline {
   // The fix of the frames in the pool (the pool is kept: call reset_pool or drop_oldest).
   Fix solve_pool();
 
+  // A deflection of the vertical evaluated at the fix by the host (docs/gravity.md): the next
+  // fixes, and to_geodetic, use it.
+  void set_deflection(double xi_rad, double eta_rad) {
+    config_.xi_rad = xi_rad;
+    config_.eta_rad = eta_rad;
+  }
+  // A solved fix's latitude and longitude from its g_f under the configured deflection and dphi.
+  void to_geodetic(Fix& fix) const;
+
   bool has_observer() const { return has_observer_; }
   const PipelineCounters& counters() const { return counters_; }
 
@@ -149,7 +158,6 @@ class FixPipeline {
   void fill_slot(Slot& slot, RowMask use, const FrameOutcome& outcome, int pool_frames);
   Slot pool_total(int skip) const;
   bool test_pool(Fix& fix, int& skip);
-  void to_geodetic(Fix& fix) const;
   const Ellipsoid& surface() const { return astro::body(config_.body).surface; }
 
   PipelineConfig config_{};
