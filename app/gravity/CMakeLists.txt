@@ -11,6 +11,7 @@ file(ARCHIVE_EXTRACT INPUT ${DSS_GRAVITY_ARCHIVE} DESTINATION ${DSS_GRAVITY_DIR}
 set(DSS_GEOID_GRID /usr/share/proj/egm96_15.gtx CACHE FILEPATH "EGM96 15' geoid grid (.gtx, proj-data)")
 
 add_library(dss_gravity STATIC
+  deflection_grid.cpp
   deflection_model.cpp
   field_deflection.cpp
   field_uncertainty.cpp

@@ -61,13 +61,23 @@ GeoidSample GeoidGrid::node_sample(int row, int col, const Ellipsoid& surface) c
   s.height_m = node(row, col);
   const double lat = (lat0_deg_ + row * dlat_deg_) * kRadPerDeg;
   const double dlat = dlat_deg_ * kRadPerDeg, dlon = dlon_deg_ * kRadPerDeg;
-  // At a pole the east slope has no meaning; one-sided north slope on the edge rows.
-  const int up = std::min(row + 1, rows_ - 1), down = std::max(row - 1, 0);
-  s.xi_rad = -(node(up, col) - node(down, col)) / ((up - down) * dlat * meridian_radius_m(surface, lat));
+  // Fourth-order central differences (f'(0) = (8 (f1 - f-1) - (f2 - f-2)) / 12 h): the second
+  // order ones flatten the slope of a 15' grid by several percent in the mountains. Two-point
+  // differences within two rows of a pole, and no east slope at a pole itself.
+  auto slope = [](double m2, double m1, double p1, double p2, double h) {
+    return (8.0 * (p1 - m1) - (p2 - m2)) / (12.0 * h);
+  };
+  const double m_rad = meridian_radius_m(surface, lat);
+  if (row >= 2 && row <= rows_ - 3)
+    s.xi_rad = -slope(node(row - 2, col), node(row - 1, col), node(row + 1, col), node(row + 2, col), dlat) / m_rad;
+  else {
+    const int up = std::min(row + 1, rows_ - 1), down = std::max(row - 1, 0);
+    s.xi_rad = -(node(up, col) - node(down, col)) / ((up - down) * dlat * m_rad);
+  }
   const double cos_lat = std::cos(lat);
   if (cos_lat > 1e-9)
-    s.eta_rad = -(node(row, col + 1) - node(row, col - 1)) /
-                (2.0 * dlon * prime_vertical_radius_m(surface, lat) * cos_lat);
+    s.eta_rad = -slope(node(row, col - 2), node(row, col - 1), node(row, col + 1), node(row, col + 2), dlon) /
+                (prime_vertical_radius_m(surface, lat) * cos_lat);
   return s;
 }
 

@@ -3,7 +3,7 @@
 // /usr/share/proj/egm96_15.gtx): a big-endian header (south-west latitude and longitude, step in
 // latitude and longitude, degrees; rows, columns) and float32 heights (m), south row first.
 // The deflection of the vertical is the geoid's slope (Heiskanen & Moritz 2-8):
-// xi = -dN / (M dphi), eta = -dN / (N_pv cos phi dlambda), by central differences at the nodes,
+// xi = -dN / (M dphi), eta = -dN / (N_pv cos phi dlambda), by fourth-order central differences at the nodes,
 // interpolated bilinearly like the height.
 #include <string>
 #include <vector>

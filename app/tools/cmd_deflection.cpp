@@ -4,6 +4,7 @@
 // area-weighted statistics as one JSON object).
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <functional>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "astro/body.hpp"
+#include "gravity/deflection_grid.hpp"
 #include "gravity/deflection_model.hpp"
 #include "host/observation_log.hpp"
 #include "tools/deflection_upload.hpp"
@@ -26,7 +28,7 @@ using nlohmann::ordered_json;
 
 constexpr std::string_view kDeflectionBodies[] = {"earth", "mars", "moon"};
 
-// v rounded to `decimals` places (the nearest double of the decimal, so JSON prints it short).
+// v rounded to a multiple of step (a power of ten: the nearest double, so JSON prints it short).
 double round_to(double v, double step) {
   const double per = std::round(1.0 / step);
   return std::round(v * per) / per;
@@ -78,76 +80,23 @@ void print_text(const ordered_json& j, const gravity::DeflectionEstimate& e, con
               std::hypot(e.sigma_north_m, e.sigma_east_m));
 }
 
-struct GridStats {
-  double sum_w = 0, sum_d2 = 0, sum_xi2 = 0, sum_eta2 = 0, sum_n2 = 0, max_d = 0;
-  long points = 0;
-  void add(double w, double xi, double eta, double n) {
-    sum_w += w;
-    sum_xi2 += w * xi * xi;
-    sum_eta2 += w * eta * eta;
-    sum_d2 += w * (xi * xi + eta * eta);
-    sum_n2 += w * n * n;
-    max_d = std::fmax(max_d, std::hypot(xi, eta));
-    ++points;
-  }
-};
-
-// One latitude row of the grid (arcsec, m), in the body's own latitude.
-void grid_row(const gravity::DeflectionModel& model, double lat_deg, const std::vector<double>& lons_deg,
-              std::vector<double>& xi, std::vector<double>& eta, std::vector<double>& n) {
-  xi.clear();
-  eta.clear();
-  n.clear();
-  const gravity::FieldDeflection* field = model.field();
-  if (!field) {
-    for (double lon : lons_deg) {
-      const gravity::DeflectionEstimate e = model.at(lat_deg * kRadPerDeg, lon * kRadPerDeg, 0.0, std::nullopt);
-      xi.push_back(e.xi_arcsec);
-      eta.push_back(e.eta_arcsec);
-      n.push_back(e.undulation_m);
-    }
-    return;
-  }
-  const astro::Body& b = model.body();
-  const double lat_g = b.planetocentric_latitude
-                           ? astro::planetographic_from_planetocentric_rad(b.surface, lat_deg * kRadPerDeg, 0.0)
-                           : lat_deg * kRadPerDeg;
-  std::vector<double> lons_rad;
-  for (double lon : lons_deg) lons_rad.push_back(lon * kRadPerDeg);
-  const gravity::GridRow row = field->row(lat_g, lons_rad);
-  for (std::size_t k = 0; k < lons_rad.size(); ++k) {
-    xi.push_back(row.deflection[k].xi_rad * kArcsecPerRad);
-    eta.push_back(row.deflection[k].eta_rad * kArcsecPerRad);
-    n.push_back(row.undulation_m[k]);
-  }
-}
-
-// Cell centres of a STEP grid; CSV rows on stdout unless summary_only; the statistics after.
+// Cell centres of a STEP grid: CSV rows on stdout (statistics on stderr), or the statistics only.
 int run_grid(const std::string& body, const gravity::DeflectionModel& model, double step_deg, bool summary_only) {
-  const int rows = static_cast<int>(std::lround(180.0 / step_deg)), cols = static_cast<int>(std::lround(360.0 / step_deg));
-  std::vector<double> lons;
-  for (int j = 0; j < cols; ++j) lons.push_back(-180.0 + (j + 0.5) * 360.0 / cols);
   if (!summary_only) std::printf("lat_deg,lon_deg,xi_arcsec,eta_arcsec,undulation_m\n");
-  GridStats s;
-  std::vector<double> xi, eta, n;
-  for (int i = 0; i < rows; ++i) {
-    const double lat = -90.0 + (i + 0.5) * 180.0 / rows;
-    grid_row(model, lat, lons, xi, eta, n);
-    for (int j = 0; j < cols; ++j) {
-      s.add(std::cos(lat * kRadPerDeg), xi[j], eta[j], n[j]);
-      if (!summary_only) std::printf("%.4f,%.4f,%.3f,%.3f,%.3f\n", lat, lons[j], xi[j], eta[j], n[j]);
-    }
-  }
+  const gravity::GridStatistics s = gravity::deflection_grid(
+      model, step_deg, summary_only ? std::function<void(const gravity::GridPoint&)>() : [](const gravity::GridPoint& p) {
+        std::printf("%.4f,%.4f,%.3f,%.3f,%.3f\n", p.lat_deg, p.lon_deg, p.xi_arcsec, p.eta_arcsec, p.undulation_m);
+      });
   ordered_json j;
   j["body"] = body;
   j["model"] = model.description();
   j["step_deg"] = step_deg;
   j["points"] = s.points;
-  j["rms_deflection_arcsec"] = round_to(std::sqrt(s.sum_d2 / s.sum_w), 1e-3);
-  j["rms_xi_arcsec"] = round_to(std::sqrt(s.sum_xi2 / s.sum_w), 1e-3);
-  j["rms_eta_arcsec"] = round_to(std::sqrt(s.sum_eta2 / s.sum_w), 1e-3);
-  j["max_deflection_arcsec"] = round_to(s.max_d, 1e-3);
-  j["rms_undulation_m"] = round_to(std::sqrt(s.sum_n2 / s.sum_w), 1e-2);
+  j["rms_deflection_arcsec"] = round_to(s.rms_deflection_arcsec, 1e-3);
+  j["rms_xi_arcsec"] = round_to(s.rms_xi_arcsec, 1e-3);
+  j["rms_eta_arcsec"] = round_to(s.rms_eta_arcsec, 1e-3);
+  j["max_deflection_arcsec"] = round_to(s.max_deflection_arcsec, 1e-3);
+  j["rms_undulation_m"] = round_to(s.rms_undulation_m, 1e-2);
   if (summary_only) std::printf("%s\n", j.dump().c_str());
   else std::fprintf(stderr, "dss deflection: %s\n", j.dump().c_str());
   return finish_stdout("dss deflection", kExitOk);
