@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
+#include <vector>
 
 #include "host/observation_log.hpp"
 #include "protocol/settings.hpp"
@@ -107,7 +108,7 @@ SiteOptions::SiteOptions(CLI::App& app, SiteHeight height, SiteNeed need)
   // A required site has no default to show.
   for (CLI::Option* o : {lat_, lon_, h_}) {
     if (o && need == SiteNeed::kDefaulted) o->capture_default_str();
-    if (o && need == SiteNeed::kRequired) o->default_str("");
+    if (o && need != SiteNeed::kDefaulted) o->default_str("");
   }
   text_opt_ = app.add_option("--site", text_,
                              "the site in one value, LAT_DEG,LON_DEG[,H_M] (instead of --lat-deg, "
@@ -120,6 +121,7 @@ SiteOptions::SiteOptions(CLI::App& app, SiteHeight height, SiteNeed need)
 bool SiteOptions::resolve(std::string& error) {
   if (text_opt_->count() > 0) return parse_site_text(text_, height_, site, error);
   if (need_ == SiteNeed::kDefaulted) return true;
+  if (need_ == SiteNeed::kOptional && !given()) return true;
   const bool height_missing = height_ == SiteHeight::kRequired && h_->count() == 0;
   if (lat_->count() == 0 || lon_->count() == 0 || height_missing) {
     error = std::string("the site is required: --site ") + site_form(height_) +
@@ -127,6 +129,10 @@ bool SiteOptions::resolve(std::string& error) {
     return false;
   }
   return true;
+}
+
+bool SiteOptions::given() const {
+  return text_opt_->count() > 0 || lat_->count() > 0 || lon_->count() > 0;
 }
 
 CLI::Option* add_height_option(CLI::App& app, double& h_m) {
@@ -163,19 +169,20 @@ CLI::Option* add_seed_option(CLI::App& app, std::uint64_t& seed) {
       ->capture_default_str();
 }
 
-CLI::Option* add_body_option(CLI::App& app, std::string& body) {
-  std::string known;
-  for (const std::string_view b : kKnownBodies) known += (known.empty() ? "" : ", ") + std::string(b);
-  body = std::string(kKnownBodies[0]);
+CLI::Option* add_body_option(CLI::App& app, std::string& body, std::span<const std::string_view> known) {
+  std::string names;
+  for (const std::string_view b : known) names += (names.empty() ? "" : ", ") + std::string(b);
+  body = std::string(known.front());
+  const std::vector<std::string_view> bodies(known.begin(), known.end());
   const CLI::Validator is_known(
-      [known](std::string& value) -> std::string {
-        for (const std::string_view b : kKnownBodies) {
+      [names, bodies](std::string& value) -> std::string {
+        for (const std::string_view b : bodies) {
           if (value == b) return "";
         }
-        return "unknown body '" + value + "' (known: " + known + ")";
+        return "unknown body '" + value + "' (known: " + names + ")";
       },
       "BODY", "known body");
-  return app.add_option("--body", body, "the body the site is on (known: " + known + ")")
+  return app.add_option("--body", body, "the body the site is on (an unknown one is refused, naming the known)")
       ->check(is_known)
       ->capture_default_str();
 }

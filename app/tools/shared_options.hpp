@@ -5,6 +5,7 @@
 // `cli.shared_options_agree` compares every subcommand's --help).
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -26,7 +27,8 @@ inline constexpr double kMaxSiteHeightM = 100000.0;
 inline constexpr std::string_view kKnownBodies[] = {"earth"};
 
 enum class SiteHeight : std::uint8_t { kNone, kOptional, kRequired };
-enum class SiteNeed : std::uint8_t { kDefaulted, kRequired };
+// kOptional: no site at all (given() false; the height alone may be given) or a whole one.
+enum class SiteNeed : std::uint8_t { kDefaulted, kRequired, kOptional };
 
 struct Site {
   double lat_deg = defaults::kSiteLatDeg;
@@ -45,6 +47,7 @@ class SiteOptions {
  public:
   SiteOptions(CLI::App& app, SiteHeight height, SiteNeed need);
   bool resolve(std::string& error);
+  bool given() const;  // --site, --lat-deg or --lon-deg was given
   Site site;
 
  private:
@@ -80,8 +83,10 @@ void add_noise_options(CLI::App& app, Noise& noise);
 
 CLI::Option* add_seed_option(CLI::App& app, std::uint64_t& seed);
 
-// --body NAME: one of kKnownBodies; anything else is a usage error naming them.
-CLI::Option* add_body_option(CLI::App& app, std::string& body);
+// --body NAME: one of `known` (the first is the default); anything else is a usage error naming
+// them. The help text is the same for every command (the known bodies differ by command).
+CLI::Option* add_body_option(CLI::App& app, std::string& body,
+                             std::span<const std::string_view> known = kKnownBodies);
 
 // --epoch ISO8601 (UTC, ...Z), with extra names a command kept (e.g. "--start").
 struct Epoch {
