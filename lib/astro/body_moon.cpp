@@ -45,7 +45,7 @@ BodyState moon_state(const JulianDate& tdb) {
   const double t = tdb.centuries_since_j2000();
   Vec3 emb_p, emb_v, moon_p, moon_v, sun_p, sun_v;
   emb_heliocentric(t, emb_p, emb_v);
-  moon_geocentric(t, moon_p, moon_v);
+  moon_geocentric(t, moon_p, moon_v, true);
   sun_barycentric(t, sun_p, sun_v);
   // The Moon's share of the Earth-Moon vector, from the barycentre.
   const double f = kEarthMoonMassRatio / (1.0 + kEarthMoonMassRatio);

@@ -1,6 +1,7 @@
 #include "astro/earth_ephemeris.hpp"
 
 #include <cmath>
+#include <iterator>
 
 namespace dss::astro {
 
@@ -70,19 +71,34 @@ constexpr MoonTerm kMoonLon[] = {  // degrees, sine
     {6.288774, 0, 0, 1, 0},  {1.274027, 2, 0, -1, 0}, {0.658314, 2, 0, 0, 0},
     {0.213618, 0, 0, 2, 0},  {-0.185116, 0, 1, 0, 0}, {-0.114332, 0, 0, 0, 2},
     {0.058793, 2, 0, -2, 0}, {0.057066, 2, -1, -1, 0}, {0.053322, 2, 0, 1, 0},
-    {0.045758, 2, -1, 0, 0}};
+    {0.045758, 2, -1, 0, 0},
+    // The Moon's own state (moon_state) takes these too; the Earth's offset needs only the ten above.
+    {-0.040923, 0, 1, -1, 0}, {-0.034720, 1, 0, 0, 0}, {-0.030383, 0, 1, 1, 0},
+    {0.015327, 2, 0, 0, -2},  {-0.012528, 0, 0, 1, 2}, {0.010980, 0, 0, 1, -2},
+    {0.010675, 4, 0, -1, 0},  {0.010034, 0, 0, 3, 0},  {0.008548, 4, 0, -2, 0},
+    {-0.007888, 2, 1, -1, 0}, {-0.006766, 2, 1, 0, 0}, {-0.005163, 1, 0, -1, 0},
+    {0.004987, 1, 1, 0, 0},   {0.004036, 2, -1, 1, 0}, {0.003994, 2, 0, 2, 0}};
 constexpr MoonTerm kMoonDist[] = {  // km, cosine
     {-20905.355, 0, 0, 1, 0}, {-3699.111, 2, 0, -1, 0}, {-2955.968, 2, 0, 0, 0},
     {-569.925, 0, 0, 2, 0},   {48.888, 0, 1, 0, 0},     {-3.149, 0, 0, 0, 2},
     {246.158, 2, 0, -2, 0},   {-152.138, 2, -1, -1, 0}, {-170.733, 2, 0, 1, 0},
-    {-204.586, 2, -1, 0, 0}};
+    {-204.586, 2, -1, 0, 0},
+    {-129.620, 0, 1, -1, 0}, {108.743, 1, 0, 0, 0},  {104.755, 0, 1, 1, 0},
+    {10.321, 2, 0, 0, -2},   {79.661, 0, 0, 1, -2},  {-34.782, 4, 0, -1, 0},
+    {-23.210, 0, 0, 3, 0},   {-21.636, 4, 0, -2, 0}, {24.208, 2, 1, -1, 0},
+    {30.824, 2, 1, 0, 0},    {-8.379, 1, 0, -1, 0},  {-16.675, 1, 1, 0, 0},
+    {-12.831, 2, -1, 1, 0},  {-10.445, 2, 0, 2, 0}};
 constexpr MoonTerm kMoonLat[] = {  // degrees, sine
     {5.128122, 0, 0, 0, 1}, {0.280602, 0, 0, 1, 1}, {0.277693, 0, 0, 1, -1},
-    {0.173237, 2, 0, 0, -1}};
+    {0.173237, 2, 0, 0, -1},
+    {0.055413, 2, 0, -1, 1}, {0.046271, 2, 0, -1, -1}, {0.032573, 2, 0, 0, 1},
+    {0.017198, 0, 0, 2, 1},  {0.009266, 2, 0, 1, -1},  {0.008822, 0, 0, 2, -1}};
+// How many of each table the Earth's offset from the barycentre uses.
+constexpr int kEarthLonTerms = 10, kEarthDistTerms = 10, kEarthLatTerms = 4;
 
 }  // namespace
 
-void moon_geocentric(double t, Vec3& pos, Vec3& vel) {
+void moon_geocentric(double t, Vec3& pos, Vec3& vel, bool all_terms) {
   constexpr double kPerDay = kRadPerDeg / kDaysPerJulianCentury;
   const double lp_rate = 481267.88123421, d_rate = 445267.1114034, m_rate = 35999.0502909,
                mp_rate = 477198.8675055, f_rate = 483202.0175233;
@@ -91,10 +107,12 @@ void moon_geocentric(double t, Vec3& pos, Vec3& vel) {
   const double m = (357.5291092 + m_rate * t) * kRadPerDeg;
   const double mp = (134.9633964 + mp_rate * t) * kRadPerDeg;
   const double f = (93.2720950 + f_rate * t) * kRadPerDeg;
-  auto sum = [&](const auto& terms, bool sine, double& v, double& dv) {
+  auto sum = [&](const auto& terms, int earth_terms, bool sine, double& v, double& dv) {
     v = 0.0;
     dv = 0.0;
-    for (const MoonTerm& x : terms) {
+    const int n = all_terms ? static_cast<int>(std::size(terms)) : earth_terms;
+    for (int k = 0; k < n; ++k) {
+      const MoonTerm& x = terms[k];
       const double arg = x.d * d + x.m * m + x.mp * mp + x.f * f;
       const double rate = (x.d * d_rate + x.m * m_rate + x.mp * mp_rate + x.f * f_rate) * kPerDay;
       if (sine) {
@@ -107,9 +125,9 @@ void moon_geocentric(double t, Vec3& pos, Vec3& vel) {
     }
   };
   double dl, ddl, b, db, r, dr;
-  sum(kMoonLon, true, dl, ddl);
-  sum(kMoonLat, true, b, db);
-  sum(kMoonDist, false, r, dr);
+  sum(kMoonLon, kEarthLonTerms, true, dl, ddl);
+  sum(kMoonLat, kEarthLatTerms, true, b, db);
+  sum(kMoonDist, kEarthDistTerms, false, r, dr);
   // Of date -> J2000 equinox: remove the general precession in longitude.
   constexpr double kPrecArcsecPerCy = 5029.0966;
   const double lon = lp + dl * kRadPerDeg - kPrecArcsecPerCy * t * kRadPerArcsec;
@@ -153,7 +171,7 @@ EarthState earth_state(const JulianDate& tdb) {
   const double t = tdb.centuries_since_j2000();
   Vec3 emb_p, emb_v, moon_p, moon_v;
   kepler(kEmb, t, emb_p, emb_v);
-  moon_geocentric(t, moon_p, moon_v);
+  moon_geocentric(t, moon_p, moon_v, false);
   const double f = 1.0 / (1.0 + kEarthMoonMassRatio);
   const Vec3 earth_p = emb_p - f * moon_p;
   const Vec3 earth_v = emb_v - f * moon_v;

@@ -39,8 +39,10 @@ void kepler(const KeplerElements& el, double t, Vec3& pos, Vec3& vel);
 void emb_heliocentric(double t, Vec3& pos, Vec3& vel);
 // The Sun about the solar-system barycentre (reflex of Venus to Neptune).
 void sun_barycentric(double t, Vec3& pos, Vec3& vel);
-// The geocentric Moon: the main terms of the ELP theory (Meeus, Astronomical Algorithms ch. 47).
-void moon_geocentric(double t, Vec3& pos, Vec3& vel);
+// The geocentric Moon: the main terms of the ELP theory (Meeus, Astronomical Algorithms
+// ch. 47): the ten largest in longitude and distance and four in latitude (enough for the
+// Earth's 1/82.3 share), or with all_terms the 25 / 24 / 10 largest (the Moon itself).
+void moon_geocentric(double t, Vec3& pos, Vec3& vel, bool all_terms);
 // J2000 ecliptic -> ICRS axes (the J2000 obliquity; the frame bias is far below these series).
 Vec3 ecliptic_to_equatorial(const Vec3& v);
 
