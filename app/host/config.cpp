@@ -115,7 +115,18 @@ bool parse_object(const json& root, FieldReader& in, Config& c) {
   }
   std::optional<std::string> body;
   if (!in.string(root, "", "body", body)) return false;
-  if (body) c.body = *body;
+  if (body) {
+    c.body = *body;
+    c.body_in_file = true;
+    if (!astro::body_from_name(c.body, c.body_id)) return in.fail("body", "unknown body '" + c.body + "'");
+  }
+  double height_m = 0.0;
+  if (root.contains("height_m")) {
+    if (!in.number_into(root, "", "height_m", height_m)) return false;
+    c.height_m = height_m;
+  }
+  if (astro::body(c.body_id).atmosphere == astro::AtmosphereKind::kNone && c.atmosphere.pressure_hpa != 0.0)
+    return in.fail("atmosphere.pressure_hpa", "the " + c.body + " has no atmosphere: the pressure must be 0");
   return parse_integrity(root, in, c);
 }
 

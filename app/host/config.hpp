@@ -2,10 +2,12 @@
 // The configuration file of docs/file-formats.md: one JSON object, every field optional with the
 // defaults shown there. The parser works on text (no I/O); load_config_file reads a file.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "astro/body.hpp"
 #include "astro/earth_orientation.hpp"
 #include "astro/refraction.hpp"
 #include "core/covariance.hpp"
@@ -28,7 +30,12 @@ struct Config {
   // "integrity" (docs/integrity.md) with the firmware's field list and ranges; its
   // sigma_floor_arcsec is the file's noise.sigma_floor_arcsec (also in `noise`).
   protocol::IntegritySettings integrity;
-  std::string body = "earth";
+  std::string body = "earth";    // docs/bodies.md: "earth", "mars" or "moon"
+  astro::BodyId body_id = astro::BodyId::kEarth;
+  bool body_in_file = false;     // the file named the body (a --body must then agree)
+  // Observer height above the body's reference surface (m): the diurnal aberration and, on
+  // Mars, the planetocentric latitude. Absent: the tools' --height-m (default 0).
+  std::optional<double> height_m;
 };
 
 struct ConfigParseResult {
@@ -43,8 +50,8 @@ enum class CalibrationRanges : std::uint8_t { kFirmware, kUnchecked };
 
 // Parses the JSON text with the field table of host/input_fields.hpp: a field of the wrong type
 // or size, a value outside its range (the firmware's, for the fields the firmware holds), an
-// unknown key inside a known object, a duplicate key, an unsupported body or refraction model is
-// an error naming the line and field. Unknown top-level keys are warnings (files may carry more,
+// unknown key inside a known object, a duplicate key, an unsupported body or refraction model, an
+// atmosphere on an airless body is an error naming the line and field. Unknown top-level keys are warnings (files may carry more,
 // e.g. dss calibrate's result). `out` is written only on success.
 ConfigParseResult parse_config(std::string_view text, Config& out,
                                CalibrationRanges ranges = CalibrationRanges::kFirmware);

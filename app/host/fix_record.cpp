@@ -16,6 +16,9 @@ nlohmann::ordered_json to_json(const FixRecord& f) {
   }
   j["lat_deg"] = f.lat_deg;
   j["lon_deg"] = f.lon_deg;
+  if (f.lat_planetographic_deg) j["lat_planetographic_deg"] = *f.lat_planetographic_deg;
+  if (f.msd) j["msd"] = *f.msd;
+  if (f.lmst_h) j["lmst_h"] = *f.lmst_h;
   if (f.heading_deg) j["heading_deg"] = *f.heading_deg;
   j["sigma_geo_m"] = f.sigma_geo_m;
   j["cov_north_east_m2"] = {{f.cov_north_east_m2[0][0], f.cov_north_east_m2[0][1]},

@@ -11,8 +11,12 @@ struct FixRecord {
   std::optional<std::string> t;  // ISO 8601 UTC with Z; absent when unknown
   bool valid = false;
   std::string error;             // set when !valid
-  double lat_deg = 0.0;
+  double lat_deg = 0.0;  // geodetic; planetocentric on Mars and the Moon (docs/bodies.md)
   double lon_deg = 0.0;
+  // Mars only: the ellipsoid-normal latitude, the Mars Sol Date and the local mean solar time.
+  std::optional<double> lat_planetographic_deg;
+  std::optional<double> msd;
+  std::optional<double> lmst_h;
   std::optional<double> heading_deg;
   double sigma_geo_m = 0.0;
   double cov_north_east_m2[2][2] = {{0, 0}, {0, 0}};

@@ -87,7 +87,7 @@ std::vector<InputField> make_config_fields() {
   t.push_back(num("atmosphere.rh", "", atm[2], kFirmware, "relative humidity (0..1)"));
   t.push_back(num("atmosphere.wavelength_um", "um", atm[3], kFirmware, "effective wavelength"));
   t.push_back({"atmosphere.model", FieldKind::kString, 0, "", 0, 0, "refco|bennett", kFirmware,
-               "refraction model"});
+               "refraction model (on Mars the CO2 model of docs/bodies.md always)"});
   t.push_back(obj("noise", "measurement noise (1 sigma per axis)"));
   t.push_back(num("noise.sigma_star_arcsec", "arcsec", noise[0], kFirmware, "star direction noise"));
   t.push_back(num("noise.sigma_incl_arcsec", "arcsec", noise[1], kFirmware, "inclinometer noise"));
@@ -103,7 +103,10 @@ std::vector<InputField> make_config_fields() {
   t.push_back(num("integrity.incl_temp_max_c", "deg C", integ[6], kFirmware, "highest calibrated inclinometer temperature"));
   t.push_back({"integrity.incl_frozen_frames", FieldKind::kInteger, 0, "", integ[7].lo, integ[7].hi, "", kFirmware,
                "identical readings in a row that mean frozen (0: off)"});
-  t.push_back({"body", FieldKind::kString, 0, "", 0, 0, "earth", "host", "the body the sextant is on"});
+  t.push_back({"body", FieldKind::kString, 0, "", 0, 0, "earth|mars|moon", "host",
+               "the body the sextant is on (docs/bodies.md)"});
+  t.push_back(num("height_m", "m", {-10000.0, 30000.0}, "host: below the Hellas floor to above Olympus Mons",
+                  "observer height above the body's reference surface"));
   return t;
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "astro/mars_time.hpp"
 #include "core/frames.hpp"
 #include "core/geodesy.hpp"
 #include "core/inclinometer_model.hpp"
@@ -22,6 +23,17 @@ Vec3 natural_direction_i(const fix::FixPipeline& p, const Mat3& c_si, const Vec3
   const Vec3 apparent_i = c_si.transpose() * p.airless_s(v_s);
   const Vec3 shift = p.apparent().direction_i(apparent_i) - apparent_i;
   return (apparent_i - shift).normalized();
+}
+
+// Mars fixes carry the planetographic latitude beside the planetocentric one, the Mars Sol Date
+// and the local mean solar time at the fix's longitude (docs/bodies.md).
+void add_mars_fields(const fix::Fix& f, const astro::LeapSecondTable* table, FixRecord& rec) {
+  rec.lat_planetographic_deg = f.lat_planetographic_rad * kDegPerRad;
+  astro::JulianDate tt;
+  if (astro::utc_to_tt(f.t, tt, table ? *table : astro::LeapSecondTable::builtin()) != Status::kOk) return;
+  const astro::MarsTime m = astro::mars_time(tt, f.lon_rad);
+  rec.msd = m.msd;
+  rec.lmst_h = m.lmst_h;
 }
 
 std::string refusal_error(const fix::Fix& f) {
@@ -55,6 +67,7 @@ fix::PipelineConfig pipeline_config(const Config& c, const PipelineOptions& o) {
   p.diurnal_aberration = o.diurnal_iteration;
   p.nutation = o.nutation;
   p.leap_seconds = o.leap_seconds;
+  p.body = c.body_id;
   return p;
 }
 
@@ -108,7 +121,7 @@ FixRecord SolveSession::solve(std::span<const ObservationFrame* const> frames, P
   }
   rec.t = frames[0]->t;
   if (!configured_) {
-    rec.error = "config: invalid noise figures";
+    rec.error = "config: invalid noise figures or body";
     return rec;
   }
   PipelineCounters pc;
@@ -137,6 +150,7 @@ FixRecord SolveSession::solve(std::span<const ObservationFrame* const> frames, P
   rec.valid = true;
   rec.lat_deg = f.lat_rad * kDegPerRad;
   rec.lon_deg = f.lon_rad * kDegPerRad;
+  if (config_.body_id == astro::BodyId::kMars) add_mars_fields(f, options_.leap_seconds, rec);
   rec.sigma_geo_m = f.cov.sigma_geo_m;
   for (int r = 0; r < 2; ++r)
     for (int c = 0; c < 2; ++c) rec.cov_north_east_m2[r][c] = f.cov.cov_north_east_m2(r, c);

@@ -9,7 +9,7 @@ target_compile_definitions(dss_tools_live PRIVATE
   DSS_PLOT_FIXES_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot-fixes")
 
 # The options the subcommands share (shared_options.hpp), a library so that tests check it too.
-add_library(dss_tools_options STATIC shared_options.cpp)
+add_library(dss_tools_options STATIC shared_options.cpp body_options.cpp)
 target_include_directories(dss_tools_options PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(dss_tools_options PUBLIC dss_host dss_protocol CLI11::CLI11 PRIVATE dss_warnings)
 

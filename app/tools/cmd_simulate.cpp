@@ -20,6 +20,7 @@
 #include "sim/orientation_plan.hpp"
 #include "sim/random.hpp"
 #include "sim/scene_simulator.hpp"
+#include "tools/body_options.hpp"
 #include "tools/output_file.hpp"
 #include "tools/progress_bar.hpp"
 #include "tools/shared_options.hpp"
@@ -91,7 +92,7 @@ int run_simulate(int argc, char** argv) {
                  "c_sa, calibration, eop, atmosphere and noise are used (its noise unless "
                  "--sigma-star-arcsec / --sigma-incl-arcsec are given)");
   SiteOptions site_options(app, SiteHeight::kOptional, SiteNeed::kDefaulted);
-  add_body_option(app, body);
+  auto* body_opt = add_body_option(app, body, kBodiesWithModels);
   Epoch epoch;
   add_epoch_option(app, epoch, "--start");
   app.add_option("--duration-s", duration_s, "time span of the log")->check(CLI::Range(0.0, 1e7));
@@ -153,7 +154,7 @@ int run_simulate(int argc, char** argv) {
     return kExitUsage;
   }
   const double lat_deg = site_options.site.lat_deg, lon_deg = site_options.site.lon_deg;
-  const double h_m = site_options.site.h_m;
+  double h_m = site_options.site.h_m;
 
   host::Config cfg;
   if (!config_path.empty()) {
@@ -163,6 +164,10 @@ int run_simulate(int argc, char** argv) {
       return kExitRejected;
     }
   }
+  if (!resolve_body_and_height(cfg, body_opt->count() > 0 ? &body : nullptr,
+                               site_options.height_given(), h_m, "dss simulate"))
+    return kExitRejected;
+  const astro::Body& on = astro::body(cfg.body_id);
   const astro::UtcTime t0 = epoch.utc;
   astro::UtcTime t_end = t0;
   t_end.t_utc_us += std::llround(duration_s * 1e6);
@@ -180,7 +185,12 @@ int run_simulate(int argc, char** argv) {
   }
 
   sim::SceneConfig scene;
-  scene.lat_rad = lat_deg * kRadPerDeg;
+  scene.body = cfg.body_id;
+  // On Mars and the Moon --lat-deg is planetocentric (of the observer itself): the scene wants
+  // the ellipsoid normal's (docs/bodies.md).
+  scene.lat_rad = on.planetocentric_latitude
+                      ? astro::planetographic_from_planetocentric_rad(on.surface, lat_deg * kRadPerDeg, h_m)
+                      : lat_deg * kRadPerDeg;
   scene.lon_rad = lon_deg * kRadPerDeg;
   scene.h_m = h_m;
   scene.c_sa = cfg.c_sa;
@@ -206,6 +216,10 @@ int run_simulate(int argc, char** argv) {
     scene.atmosphere.wavelength_um = wavelength_um;
     scene.atmosphere.model =
         refraction_model == "bennett" ? astro::RefractionModel::kBennett : astro::RefractionModel::kRefco;
+  }
+  if (!astro::atmosphere_on_body(on, scene.atmosphere)) {
+    std::fprintf(stderr, "dss simulate: the %s has no atmosphere: the pressure must be 0\n", on.name);
+    return kExitRejected;
   }
   scene.eop = cfg.eop;
   scene.temp_start_c = temp_c;

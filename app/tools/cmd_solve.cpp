@@ -15,6 +15,7 @@
 #include "host/leap_seconds_file.hpp"
 #include "host/observation_log.hpp"
 #include "host/solve_pipeline.hpp"
+#include "tools/body_options.hpp"
 #include "tools/output_file.hpp"
 #include "tools/shared_options.hpp"
 #include "tools/subcommands.hpp"
@@ -95,8 +96,8 @@ int run_solve(int argc, char** argv) {
                  "the fast Earth rotation (about the CIP), as the firmware; others get the full "
                  "reduction")
       ->check(CLI::Range(0.0, 86400.0));
-  add_height_option(app, height_m);  // the observer's, for the diurnal aberration
-  add_body_option(app, body);
+  auto* height_opt = add_height_option(app, height_m);  // the observer's (diurnal aberration, Mars latitude)
+  auto* body_opt = add_body_option(app, body, kBodiesWithModels);
   app.add_option("--identify-tolerance-arcsec", identify_tolerance_arcsec,
                  "stars with neither ra/dec nor a catalog id are identified from q_si: nearest "
                  "catalog star (V <= 9) within this angle, magnitude-checked, ambiguous rejected")
@@ -120,6 +121,9 @@ int run_solve(int argc, char** argv) {
       return kExitRejected;
     }
   }
+  if (!resolve_body_and_height(config, body_opt->count() > 0 ? &body : nullptr,
+                               height_opt->count() > 0, height_m, "dss solve"))
+    return kExitRejected;
   astro::LeapSecondTable leap_table = astro::LeapSecondTable::builtin();
   if (!leap_seconds_path.empty()) {
     std::string error;

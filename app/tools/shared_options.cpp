@@ -99,7 +99,7 @@ bool parse_site_text(std::string_view text, SiteHeight height, Site& site, std::
 
 SiteOptions::SiteOptions(CLI::App& app, SiteHeight height, SiteNeed need)
     : height_(height), need_(need) {
-  lat_ = app.add_option("--lat-deg", site.lat_deg, "site geodetic latitude (WGS 84)")
+  lat_ = app.add_option("--lat-deg", site.lat_deg, "site geodetic latitude (WGS 84; planetocentric on Mars and the Moon)")
              ->check(CLI::Range(-kMaxAbsSiteLatDeg, kMaxAbsSiteLatDeg));
   lon_ = app.add_option("--lon-deg", site.lon_deg, "site east longitude")
              ->check(CLI::Range(-kMaxAbsSiteLonDeg, kMaxAbsSiteLonDeg));
@@ -127,6 +127,11 @@ bool SiteOptions::resolve(std::string& error) {
     return false;
   }
   return true;
+}
+
+bool SiteOptions::height_given() const {
+  if (h_ && h_->count() > 0) return true;
+  return text_opt_->count() > 0 && std::count(text_.begin(), text_.end(), ',') == 2;
 }
 
 CLI::Option* add_height_option(CLI::App& app, double& h_m) {
@@ -163,13 +168,14 @@ CLI::Option* add_seed_option(CLI::App& app, std::uint64_t& seed) {
       ->capture_default_str();
 }
 
-CLI::Option* add_body_option(CLI::App& app, std::string& body) {
+CLI::Option* add_body_option(CLI::App& app, std::string& body,
+                             std::span<const std::string_view> bodies) {
   std::string known;
-  for (const std::string_view b : kKnownBodies) known += (known.empty() ? "" : ", ") + std::string(b);
-  body = std::string(kKnownBodies[0]);
+  for (const std::string_view b : bodies) known += (known.empty() ? "" : ", ") + std::string(b);
+  body = std::string(bodies[0]);
   const CLI::Validator is_known(
-      [known](std::string& value) -> std::string {
-        for (const std::string_view b : kKnownBodies) {
+      [known, bodies](std::string& value) -> std::string {
+        for (const std::string_view b : bodies) {
           if (value == b) return "";
         }
         return "unknown body '" + value + "' (known: " + known + ")";

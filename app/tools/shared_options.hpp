@@ -5,6 +5,7 @@
 // `cli.shared_options_agree` compares every subcommand's --help).
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -22,8 +23,10 @@ inline constexpr double kMaxAbsSiteLonDeg = 180.0;
 inline constexpr double kMinSiteHeightM = -1000.0;
 inline constexpr double kMaxSiteHeightM = 100000.0;
 
-// The bodies the tools know (--body); the first is the default.
+// The bodies the tools know (--body); the first is the default. kBodiesWithModels: those of
+// docs/bodies.md, for the subcommands that model them.
 inline constexpr std::string_view kKnownBodies[] = {"earth"};
+inline constexpr std::string_view kBodiesWithModels[] = {"earth", "mars", "moon"};
 
 enum class SiteHeight : std::uint8_t { kNone, kOptional, kRequired };
 enum class SiteNeed : std::uint8_t { kDefaulted, kRequired };
@@ -45,6 +48,8 @@ class SiteOptions {
  public:
   SiteOptions(CLI::App& app, SiteHeight height, SiteNeed need);
   bool resolve(std::string& error);
+  // The height came from the command line (--height-m or a third --site field).
+  bool height_given() const;
   Site site;
 
  private:
@@ -81,7 +86,8 @@ void add_noise_options(CLI::App& app, Noise& noise);
 CLI::Option* add_seed_option(CLI::App& app, std::uint64_t& seed);
 
 // --body NAME: one of kKnownBodies; anything else is a usage error naming them.
-CLI::Option* add_body_option(CLI::App& app, std::string& body);
+CLI::Option* add_body_option(CLI::App& app, std::string& body,
+                             std::span<const std::string_view> known = kKnownBodies);
 
 // --epoch ISO8601 (UTC, ...Z), with extra names a command kept (e.g. "--start").
 struct Epoch {

@@ -28,6 +28,12 @@ bool body_from_name(std::string_view name, BodyId& id) {
   return false;
 }
 
+bool atmosphere_on_body(const Body& b, Atmosphere& atm) {
+  if (b.atmosphere == AtmosphereKind::kNone && atm.pressure_hpa != 0.0) return false;
+  if (b.atmosphere == AtmosphereKind::kCarbonDioxide) atm.model = RefractionModel::kMarsCo2;
+  return true;
+}
+
 Mat3 pole_node_matrix(const PoleAngles& p) {
   return rot1(0.5 * kPi - p.dec_rad) * rot3(0.5 * kPi + p.ra_rad);
 }

@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "astro/earth_ephemeris.hpp"
+#include "astro/refraction.hpp"
 #include "astro/time_scales.hpp"
 #include "core/geodesy.hpp"
 #include "core/types.hpp"
@@ -57,6 +58,10 @@ const Body& body(BodyId id);
 // "earth", "mars", "moon" -> id; false for anything else.
 bool body_from_name(std::string_view name, BodyId& id);
 bool body_id_valid(std::uint8_t raw);
+
+// The atmosphere as the body makes it: on Mars the CO2 model whatever model was asked; false
+// (atm untouched) for a nonzero pressure on an airless body.
+bool atmosphere_on_body(const Body& b, Atmosphere& atm);
 
 // C_FI (ICRS -> body-fixed) of the IAU angles: R3(W) * pole_node_matrix.
 Mat3 pole_node_matrix(const PoleAngles& p);  // R1(90 deg - delta0) R3(90 deg + alpha0)

@@ -41,12 +41,10 @@ void FixPipeline::Slot::merge(const Slot& o) {
 Status FixPipeline::configure(const PipelineConfig& config) {
   if (!noise_valid(config.noise)) return Status::kInvalidInput;
   if (!astro::body_id_valid(static_cast<std::uint8_t>(config.body))) return Status::kInvalidInput;
-  const astro::Body& b = astro::body(config.body);
-  if (b.atmosphere == astro::AtmosphereKind::kNone && config.atmosphere.pressure_hpa != 0.0)
-    return Status::kInvalidInput;
+  astro::Atmosphere atmosphere = config.atmosphere;
+  if (!astro::atmosphere_on_body(astro::body(config.body), atmosphere)) return Status::kInvalidInput;
   config_ = config;
-  if (b.atmosphere == astro::AtmosphereKind::kCarbonDioxide)
-    config_.atmosphere.model = astro::RefractionModel::kMarsCo2;
+  config_.atmosphere = atmosphere;
   var_star_ = config.noise.sigma_star_rad * config.noise.sigma_star_rad;
   var_weight_ = var_star_ > 0.0 ? var_star_ : 1.0;  // the sums' weights need a scale
   refraction_ = astro::Refraction(config_.atmosphere);

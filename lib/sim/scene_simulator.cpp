@@ -45,8 +45,11 @@ Status SceneSimulator::frame(const astro::UtcTime& t_stamp, double elapsed_s,
     return Status::kInvalidInput;
   }
   astro::ApparentPlace ap;
-  if (ap.prepare(t_true, c.eop, c.lat_rad, c.lon_rad, c.h_m, astro::ApparentPlaceOptions{}) !=
-      Status::kOk) {
+  astro::ApparentPlaceOptions options;
+  options.body = c.body;
+  astro::Atmosphere atmosphere = c.atmosphere;
+  if (!astro::atmosphere_on_body(astro::body(c.body), atmosphere) ||
+      ap.prepare(t_true, c.eop, c.lat_rad, c.lon_rad, c.h_m, options) != Status::kOk) {
     return Status::kInvalidInput;
   }
   // The solver's latitude is the reported one less dphi: the sky is laid out for it.
@@ -76,7 +79,7 @@ Status SceneSimulator::frame(const astro::UtcTime& t_stamp, double elapsed_s,
   const int n = sky_.brightest_in_field(
       c_si, c.camera, c.mag_limit,
       std::span<FieldStar>(candidates.data(), static_cast<std::size_t>(want + kSpareCandidates)));
-  const astro::Refraction refraction(c.atmosphere);
+  const astro::Refraction refraction(atmosphere);
   for (int i = 0; i < n && static_cast<int>(f.stars.size()) < want; ++i) {
     catalog::CatalogEntry e{};
     if (!catalog::find_by_id(candidates[static_cast<std::size_t>(i)].id, e)) continue;

@@ -33,7 +33,9 @@ struct SextantCalibration {
 };
 
 struct SceneConfig {
-  double lat_rad = defaults::kSiteLatDeg * kRadPerDeg;  // geodetic site (WGS 84)
+  astro::BodyId body = astro::BodyId::kEarth;           // docs/bodies.md
+  // Geodetic (planetographic: of the ellipsoid normal) site on the body's reference surface.
+  double lat_rad = defaults::kSiteLatDeg * kRadPerDeg;
   double lon_rad = defaults::kSiteLonDeg * kRadPerDeg;
   double h_m = defaults::kSiteHeightM;
   Mat3 c_sa = Mat3::Identity();           // F_A -> F_S
@@ -43,7 +45,7 @@ struct SceneConfig {
   int max_stars = 10;
   double sigma_star_rad = 0.0;            // per axis, on every star direction
   double sigma_incl_rad = 0.0;            // per axis, on the raw angles
-  astro::Atmosphere atmosphere;           // pressure 0: no refraction
+  astro::Atmosphere atmosphere;           // pressure 0: no refraction; on Mars the CO2 model
   astro::EarthOrientationParams eop;
   double temp_start_c = 20.0;             // inclinometer temperature at the first frame
   double temp_drift_c_per_s = 0.0;        // and its linear drift

@@ -3,13 +3,15 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(ERFA REQUIRED IMPORTED_TARGET erfa)
 
 add_executable(dss_solve_tests
+  body_log_generator.cpp
   erfa_log_generator.cpp
   test_config.cpp
   test_observation_log.cpp
   test_solve_end_to_end.cpp
   test_solve_pipeline.cpp
   test_handwritten_log.cpp
-  test_solve_catalog.cpp)
+  test_solve_catalog.cpp
+  test_solve_bodies.cpp)
 target_include_directories(dss_solve_tests PRIVATE ${PROJECT_SOURCE_DIR}/app)
 target_link_libraries(dss_solve_tests PRIVATE dss_host dss_catalog_host PkgConfig::ERFA GTest::gtest_main dss_warnings)
 target_compile_definitions(dss_solve_tests PRIVATE DSS_BINARY="$<TARGET_FILE:dss>"

@@ -46,10 +46,10 @@ const grid = [];
 for (let k = 0; k < 300; ++k) grid.push(kSpanDays * ((k + (0.5 * Math.SQRT2) % 1) / 300));
 
 // The end-to-end epochs (UTC), each with a second entry 60 s later for the rotation rate.
-const kEpochs = {
-  mars: ['2031-03-14T02:00:00', '2036-11-02T17:30:00', '2042-06-21T09:15:00',
-         '2047-01-29T22:45:00', '2029-08-08T12:00:00'],
-  moon: ['2027-05-18T04:00:00', '2033-10-01T19:20:00', '2045-02-11T07:40:00'],
+const kEpochs = {  // inside the built-in leap-second table (2017-01-01 to its expiry in 2026)
+  mars: ['2018-08-01T02:00:00', '2020-02-14T17:30:00', '2021-05-21T09:15:00',
+         '2023-01-29T22:45:00', '2025-08-08T12:00:00'],
+  moon: ['2019-05-18T04:00:00', '2022-10-01T19:20:00', '2024-02-11T07:40:00'],
 };
 
 function epochEntries(body, utcList) {
