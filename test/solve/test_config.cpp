@@ -58,7 +58,9 @@ TEST(Config, BadFieldsAreErrorsAndLeaveTheOutputAlone) {
       R"({"eop": {"xp_arcsec": "0.1"}})",
       R"({"atmosphere": {"pressure_hpa": -1}})",
       R"({"atmosphere": {"model": "saastamoinen"}})",
-      R"({"body": "mars"})",
+      R"({"body": "titan"})",
+      R"({"body": "moon", "atmosphere": {"pressure_hpa": 5}})",
+      R"({"height_m": 1e6})",
       R"({"noise": {"sigma_star_arcsec": -1}})",
       R"([1, 2])",
       R"({"eop": {)",
@@ -71,6 +73,19 @@ TEST(Config, BadFieldsAreErrorsAndLeaveTheOutputAlone) {
     EXPECT_EQ(r.error.rfind("config: ", 0), 0u) << r.error;
     EXPECT_EQ(c.dt_s, 42.0);
   }
+}
+
+TEST(Config, BodiesAndHeight) {
+  Config c;
+  ASSERT_TRUE(parse_config(R"({"body": "mars", "height_m": 15000, "atmosphere": {"pressure_hpa": 7.5}})", c).ok);
+  EXPECT_EQ(c.body_id, astro::BodyId::kMars);
+  EXPECT_TRUE(c.body_in_file);
+  ASSERT_TRUE(c.height_m.has_value());
+  EXPECT_EQ(*c.height_m, 15000.0);
+  Config m;
+  ASSERT_TRUE(parse_config(R"({"body": "moon"})", m).ok);
+  EXPECT_EQ(m.body_id, astro::BodyId::kMoon);
+  EXPECT_FALSE(m.height_m.has_value());
 }
 
 TEST(Config, CalibrationOutsideTheFirmwareRangesIsRefusedWithTheFieldNamed) {
