@@ -3,6 +3,7 @@
 // tilts up to 10 deg, every fix within 1 m; Mars's CO2 atmosphere (7.5 hPa, -60 C) at 40 deg
 // of tilt within 2 m. Mars fixes carry the planetographic latitude, MSD and LMST.
 #include <erfa.h>
+#include <erfam.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -110,7 +111,8 @@ double run_site(const test::BodySite& site, const test::BodyEpoch& epoch,
     worst = std::max(worst, e);
     EXPECT_LE(e, limit_m) << name << ": " << fix.dump();
     if (site.body == "mars") {
-      ASSERT_TRUE(fix.contains("lat_planetographic_deg") && fix.contains("msd") && fix.contains("lmst_h"));
+      EXPECT_TRUE(fix.contains("lat_planetographic_deg") && fix.contains("msd") && fix.contains("lmst_h"));
+      if (!fix.contains("msd")) continue;
       EXPECT_NEAR(fix["lat_planetographic_deg"].get<double>(), test::planetographic_of(site) * ERFA_DR2D,
                   limit_m / site.a_m * ERFA_DR2D);
       const double msd = msd_of(fix["t"].get<std::string>());
@@ -125,7 +127,9 @@ double run_site(const test::BodySite& site, const test::BodyEpoch& epoch,
   EXPECT_EQ(pooled.lines.size(), 1u) << pooled.stderr_text;
   for (const auto& fix : pooled.lines) {
     EXPECT_TRUE(fix["valid"].get<bool>()) << fix.dump();
-    if (fix["valid"].get<bool>()) EXPECT_LE(error_m(fix, site), limit_m) << name << " pooled: " << fix.dump();
+    if (fix["valid"].get<bool>()) {
+      EXPECT_LE(error_m(fix, site), limit_m) << name << " pooled: " << fix.dump();
+    }
   }
   std::printf("  %-28s worst %.3f m\n", name, worst);
   return worst;
