@@ -22,6 +22,7 @@
 #include "sim/orientation_plan.hpp"
 #include "sim/random.hpp"
 #include "sim/scene_simulator.hpp"
+#include "tools/body_options.hpp"
 #include "tools/deflection_source.hpp"
 #include "tools/output_file.hpp"
 #include "tools/progress_bar.hpp"
@@ -110,7 +111,7 @@ int run_simulate(int argc, char** argv) {
                  "c_sa, calibration, eop, atmosphere and noise are used (its noise unless "
                  "--sigma-star-arcsec / --sigma-incl-arcsec are given)");
   SiteOptions site_options(app, SiteHeight::kOptional, SiteNeed::kDefaulted);
-  add_body_option(app, body);
+  auto* body_opt = add_body_option(app, body, kBodiesWithModels);
   Epoch epoch;
   add_epoch_option(app, epoch, "--start");
   app.add_option("--duration-s", duration_s, "time span of the log")->check(CLI::Range(0.0, 1e7));
@@ -188,7 +189,7 @@ int run_simulate(int argc, char** argv) {
     return kExitUsage;
   }
   const double lat_deg = site_options.site.lat_deg, lon_deg = site_options.site.lon_deg;
-  const double h_m = site_options.site.h_m;
+  double h_m = site_options.site.h_m;
 
   host::Config cfg;
   if (!config_path.empty()) {
@@ -198,6 +199,10 @@ int run_simulate(int argc, char** argv) {
       return kExitRejected;
     }
   }
+  if (!resolve_body_and_height(cfg, body_opt->count() > 0 ? &body : nullptr,
+                               site_options.height_given(), h_m, "dss simulate"))
+    return kExitRejected;
+  const astro::Body& on = astro::body(cfg.body_id);
   const astro::UtcTime t0 = epoch.utc;
   astro::UtcTime t_end = t0;
   t_end.t_utc_us += std::llround(duration_s * 1e6);
@@ -219,6 +224,13 @@ int run_simulate(int argc, char** argv) {
   }
 
   sim::SceneConfig scene;
+  scene.body = cfg.body_id;
+  // On Mars and the Moon --lat-deg is planetocentric (of the observer itself); the deflection
+  // and the sensors' plumb line are about the ellipsoid normal's latitude (docs/bodies.md).
+  const double lat_graphic_rad =
+      on.planetocentric_latitude
+          ? astro::planetographic_from_planetocentric_rad(on.surface, lat_deg * kRadPerDeg, h_m)
+          : lat_deg * kRadPerDeg;
   // The plumb line the sensors see: the site's astronomic vertical under the configured
   // deflection (fixed, or the body's gravity model at the site and start time).
   double xi_rad = cfg.xi_arcsec * kRadPerArcsec, eta_rad = cfg.eta_arcsec * kRadPerArcsec;
@@ -228,11 +240,11 @@ int run_simulate(int argc, char** argv) {
       std::fprintf(stderr, "dss simulate: %s\n", error.c_str());
       return kExitRejected;
     }
-    const host::DeflectionAtFix d = deflection_at_site(model)(lat_deg * kRadPerDeg, lon_deg * kRadPerDeg, h_m, t0);
+    const host::DeflectionAtFix d = deflection_at_site(model)(lat_graphic_rad, lon_deg * kRadPerDeg, h_m, t0);
     xi_rad = d.xi_rad;
     eta_rad = d.eta_rad;
   }
-  astronomic_site(lat_deg * kRadPerDeg, lon_deg * kRadPerDeg, xi_rad, eta_rad, scene.lat_rad, scene.lon_rad);
+  astronomic_site(lat_graphic_rad, lon_deg * kRadPerDeg, xi_rad, eta_rad, scene.lat_rad, scene.lon_rad);
   scene.h_m = h_m;
   scene.c_sa = cfg.c_sa;
   scene.calibration.incl = cfg.incl;
@@ -257,6 +269,10 @@ int run_simulate(int argc, char** argv) {
     scene.atmosphere.wavelength_um = wavelength_um;
     scene.atmosphere.model =
         refraction_model == "bennett" ? astro::RefractionModel::kBennett : astro::RefractionModel::kRefco;
+  }
+  if (!astro::atmosphere_on_body(on, scene.atmosphere)) {
+    std::fprintf(stderr, "dss simulate: the %s has no atmosphere: the pressure must be 0\n", on.name);
+    return kExitRejected;
   }
   scene.eop = cfg.eop;
   scene.temp_start_c = temp_c;

@@ -100,7 +100,7 @@ bool parse_site_text(std::string_view text, SiteHeight height, Site& site, std::
 
 SiteOptions::SiteOptions(CLI::App& app, SiteHeight height, SiteNeed need)
     : height_(height), need_(need) {
-  lat_ = app.add_option("--lat-deg", site.lat_deg, "site geodetic latitude (WGS 84)")
+  lat_ = app.add_option("--lat-deg", site.lat_deg, "site geodetic latitude (WGS 84; planetocentric on Mars and the Moon)")
              ->check(CLI::Range(-kMaxAbsSiteLatDeg, kMaxAbsSiteLatDeg));
   lon_ = app.add_option("--lon-deg", site.lon_deg, "site east longitude")
              ->check(CLI::Range(-kMaxAbsSiteLonDeg, kMaxAbsSiteLonDeg));
@@ -129,6 +129,11 @@ bool SiteOptions::resolve(std::string& error) {
     return false;
   }
   return true;
+}
+
+bool SiteOptions::height_given() const {
+  if (h_ && h_->count() > 0) return true;
+  return text_opt_->count() > 0 && std::count(text_.begin(), text_.end(), ',') == 2;
 }
 
 bool SiteOptions::given() const {

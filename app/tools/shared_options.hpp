@@ -23,8 +23,10 @@ inline constexpr double kMaxAbsSiteLonDeg = 180.0;
 inline constexpr double kMinSiteHeightM = -1000.0;
 inline constexpr double kMaxSiteHeightM = 100000.0;
 
-// The bodies the tools know (--body); the first is the default.
+// The bodies the tools know (--body); the first is the default. kBodiesWithModels: those of
+// docs/bodies.md, for the subcommands that model them.
 inline constexpr std::string_view kKnownBodies[] = {"earth"};
+inline constexpr std::string_view kBodiesWithModels[] = {"earth", "mars", "moon"};
 
 enum class SiteHeight : std::uint8_t { kNone, kOptional, kRequired };
 // kOptional: no site at all (given() false; the height alone may be given) or a whole one.
@@ -47,6 +49,8 @@ class SiteOptions {
  public:
   SiteOptions(CLI::App& app, SiteHeight height, SiteNeed need);
   bool resolve(std::string& error);
+  // The height came from the command line (--height-m or a third --site field).
+  bool height_given() const;
   bool given() const;  // --site, --lat-deg or --lon-deg was given
   Site site;
 
