@@ -21,6 +21,9 @@ if(NOT EXISTS "${dss_stars_dat}")
   message(FATAL_ERROR "star catalog source ${dss_stars_dat} does not exist")
 endif()
 
+# The catalog tests read the source too (to check the packed table against it line by line).
+set(DSS_STARS_DAT_PATH "${dss_stars_dat}" CACHE INTERNAL "star catalog source of the generated tables")
+
 set(dss_catalog_generator "${PROJECT_SOURCE_DIR}/scripts/catalog/generate_catalog.py")
 
 function(dss_add_catalog variant vmax)

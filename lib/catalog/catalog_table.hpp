@@ -16,4 +16,15 @@ extern const float kMagLimit;
 // The largest total proper motion in the table (mas/yr), to widen searches at other epochs.
 extern const std::uint32_t kMaxProperMotionMasPerYr;
 
+// Exact motion and parallax of the stars whose record carries packed::kMotionEscape, sorted by
+// star index (kMotionExceptions[i].index indexes kStars).
+struct MotionException {
+  std::uint32_t index;
+  std::int32_t pmra_01mas;
+  std::int32_t pmdec_01mas;
+  std::uint32_t parallax_01mas;
+};
+extern const MotionException kMotionExceptions[];
+extern const std::uint32_t kMotionExceptionCount;
+
 }  // namespace dss::catalog::table

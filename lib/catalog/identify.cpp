@@ -43,14 +43,16 @@ struct Search {
   Vec3 second_dir = Vec3::Zero();
 };
 
-Vec3 direction_of(const packed::Star& s, double years) {
+Vec3 direction_of(std::uint32_t index, double years) {
+  const packed::Star& s = table::kStars[index];
   double ra = detail::ra_rad(s);
   double dec = detail::dec_rad(s);
   if (years != 0.0) {
     // Linear proper motion: enough for the search (the astronomy pipeline does it rigorously).
     const double cd = std::cos(dec);
-    const double pmra = static_cast<double>(packed::pmra_01mas(s)) * (0.1 * detail::kRadPerMas);
-    const double pmdec = static_cast<double>(packed::pmdec_01mas(s)) * (0.1 * detail::kRadPerMas);
+    const detail::Motion01 m = detail::motion_of(index);
+    const double pmra = static_cast<double>(m.pmra) * (0.1 * detail::kRadPerMas);
+    const double pmdec = static_cast<double>(m.pmdec) * (0.1 * detail::kRadPerMas);
     dec += pmdec * years;
     if (cd > 1e-9) ra += pmra * years / cd;
   }
@@ -62,7 +64,7 @@ void visit(Search& q, std::uint32_t index) {
   const packed::Star& s = table::kStars[index];
   const std::int64_t d = packed::dec_plus90_mas(s);
   if (d < q.dec_lo_mas || d > q.dec_hi_mas) return;
-  const Vec3 c = direction_of(s, q.years);
+  const Vec3 c = direction_of(index, q.years);
   const double dot = q.u.dot(c);
   if (dot < q.cos_radius) return;
   if (dot >= q.cos_tolerance) q.positional_hit = true;
@@ -189,7 +191,7 @@ IdentifyResult identify_by_attitude(const Vec3& s_inertial_approx, float mag_or_
     result.status = q.positional_hit ? IdentifyStatus::kMagnitudeMismatch : IdentifyStatus::kNoMatch;
     return result;
   }
-  detail::decode(table::kStars[q.best_index], result.entry);
+  detail::decode(q.best_index, result.entry);
   result.separation_rad = angle_between(q.u, q.best_dir);
   const bool have_second = q.second_dot >= q.cos_radius;
   if (have_second) result.next_separation_rad = angle_between(q.u, q.second_dir);

@@ -21,7 +21,11 @@ TEST(CatalogFirmware, FitsItsFlashBudget) {
               static_cast<double>(table_bytes()) / static_cast<double>(size()),
               static_cast<long>(DSS_FIRMWARE_CATALOG_BUDGET_BYTES));
   EXPECT_LE(table_bytes(), static_cast<std::size_t>(DSS_FIRMWARE_CATALOG_BUDGET_BYTES));
-  EXPECT_EQ(table_bytes(), size() * 16u + 181u * 4u);
+  // 12-byte records and the band index, plus 16-byte motion exceptions for a few per cent of the
+  // stars (180 of 8 874 at V <= 6.5).
+  const std::size_t records = size() * 12u + 181u * 4u;
+  EXPECT_GE(table_bytes(), records);
+  EXPECT_LE(table_bytes(), records + size() * 16u / 25u);
   EXPECT_GT(size(), 0u);
 }
 

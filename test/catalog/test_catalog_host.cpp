@@ -31,7 +31,8 @@ const KnownStar kKnown[] = {
 TEST(CatalogHost, HoldsTheWholeSource) {
   EXPECT_EQ(size(), 125982u);  // every record of stars.dat (V <= 8.99)
   EXPECT_FLOAT_EQ(magnitude_limit(), 9.0f);
-  EXPECT_EQ(table_bytes(), size() * 16u + 181u * 4u);
+  // 12-byte records, the band index, and 539 stars' motions in 16-byte exceptions.
+  EXPECT_EQ(table_bytes(), size() * 12u + 181u * 4u + 539u * 16u);
   std::printf("host catalog: %zu stars, %zu bytes of constant data (%.2f bytes a star)\n", size(),
               table_bytes(), static_cast<double>(table_bytes()) / static_cast<double>(size()));
 }
