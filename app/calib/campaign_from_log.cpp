@@ -43,13 +43,24 @@ bool campaign_from_log(std::istream& log, const host::Config& cfg, const CalSite
                        const LogCampaignOptions& opt, Campaign& out, LogCampaignStats& stats,
                        std::string& error) {
   Campaign c;
+  const astro::Body& body = astro::body(opt.body);
+  if (body.atmosphere == astro::AtmosphereKind::kNone && cfg.atmosphere.pressure_hpa != 0.0) {
+    error = std::string("the ") + body.name + " has no atmosphere: the configuration's pressure must be 0";
+    return false;
+  }
+  const double normal_lat_rad = body.planetocentric_latitude
+                                    ? astro::planetographic_from_planetocentric_rad(body.surface, site.lat_rad, site.h_m)
+                                    : site.lat_rad;
   const double xi = cfg.xi_arcsec * kRadPerArcsec, eta = cfg.eta_arcsec * kRadPerArcsec;
-  c.site.lat_rad = site.lat_rad + xi;
-  c.site.lon_rad = site.lon_rad + eta / std::cos(site.lat_rad);
+  c.site.lat_rad = normal_lat_rad + xi;
+  c.site.lon_rad = site.lon_rad + eta / std::cos(normal_lat_rad);
   c.site.h_m = site.h_m;
   c.setup.c_sa = cfg.c_sa;
   c.setup.noise = cfg.noise;
-  const astro::Refraction refraction(cfg.atmosphere);
+  c.setup.ellipsoid = body.surface;
+  astro::Atmosphere air = cfg.atmosphere;
+  if (body.atmosphere == astro::AtmosphereKind::kCarbonDioxide) air.model = astro::RefractionModel::kMarsCo2;
+  const astro::Refraction refraction(air);
   const Vec3 up_f = -gravity_f_from_lat_lon(c.site.lat_rad, c.site.lon_rad);
 
   host::ObservationLogReader reader(log);
@@ -71,8 +82,10 @@ bool campaign_from_log(std::istream& log, const host::Config& cfg, const CalSite
     double since_epoch_s = 0.0;
     if (!epoch_utc || astro::utc_elapsed_s(*epoch_utc, f.utc, since_epoch_s) != Status::kOk ||
         std::fabs(since_epoch_s) > opt.fast_path_max_s) {
-      if (epoch.prepare(f.utc, cfg.eop, c.site.lat_rad, c.site.lon_rad, c.site.h_m,
-                        astro::ApparentPlaceOptions{}) != Status::kOk) {
+      astro::ApparentPlaceOptions place_options;
+      place_options.body = opt.body;
+      if (epoch.prepare(f.utc, cfg.eop, c.site.lat_rad, c.site.lon_rad, c.site.h_m, place_options) !=
+          Status::kOk) {
         ++stats.frames_unusable;
         note(stats, "line " + std::to_string(f.line) + ": the astronomy failed for t " + f.t);
         continue;

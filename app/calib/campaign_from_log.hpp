@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "astro/body.hpp"
 #include "calib/campaign.hpp"
 #include "host/config.hpp"
 
@@ -15,6 +16,9 @@ namespace dss::calib {
 
 struct LogCampaignOptions {
   double fast_path_max_s = 60.0;  // a new full reduction when a frame is further from the last
+  // The body of the site (docs/bodies.md): its orientation, surface and air. On Mars the site's
+  // latitude is planetocentric and is taken to the surface normal (planetographic) here.
+  astro::BodyId body = astro::BodyId::kEarth;
 };
 
 struct LogCampaignStats {

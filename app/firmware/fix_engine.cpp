@@ -10,6 +10,12 @@ namespace {
 
 constexpr double kRadPerMas = kRadPerArcsec * 1e-3;
 
+// The settings' body codes are the bodies' ids (docs/bodies.md).
+static_assert(static_cast<int>(protocol::BodyCode::kEarth) == static_cast<int>(astro::BodyId::kEarth) &&
+              static_cast<int>(protocol::BodyCode::kMars) == static_cast<int>(astro::BodyId::kMars) &&
+              static_cast<int>(protocol::BodyCode::kMoon) == static_cast<int>(astro::BodyId::kMoon) &&
+              protocol::kBodyCodeMax + 1 == astro::kBodyCount);
+
 std::uint16_t clamp_u16(int n) { return static_cast<std::uint16_t>(n < 0 ? 0 : (n > 65535 ? 65535 : n)); }
 std::uint8_t clamp_u8(int n) { return static_cast<std::uint8_t>(n < 0 ? 0 : (n > 255 ? 255 : n)); }
 
@@ -60,6 +66,8 @@ fix::PipelineConfig pipeline_config(const protocol::Settings& s) {
   p.incl_checks.temp_max_c = s.integrity.incl_temp_max_c;
   p.incl_checks.frozen_frames = s.integrity.incl_frozen_frames;
   p.fast_path_max_s = kFastPathMaxS;
+  p.body = static_cast<astro::BodyId>(s.body.body);
+  p.h_m = s.body.height_m;
   return p;
 }
 

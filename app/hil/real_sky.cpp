@@ -14,7 +14,12 @@ std::vector<SeenStar> observe_real_sky(const RealSkyConfig& cfg, std::int64_t t_
                                        std::mt19937_64& rng) {
   std::vector<SeenStar> out;
   astro::ApparentPlace ap;
-  if (ap.prepare(t_utc_us, cfg.eop, lat_rad, lon_rad, h_m) != Status::kOk) return out;
+  astro::ApparentPlaceOptions options;
+  options.body = cfg.body;
+  if (ap.prepare(astro::UtcTime{t_utc_us, false}, cfg.eop, lat_rad, lon_rad, h_m, options) != Status::kOk) return out;
+  astro::Atmosphere air = cfg.atmosphere;
+  if (astro::body(cfg.body).atmosphere == astro::AtmosphereKind::kCarbonDioxide)
+    air.model = astro::RefractionModel::kMarsCo2;
   const Vec3 boresight_f = c_fs.col(2);
   const Vec3 boresight_i = ap.c_fi().transpose() * boresight_f;
   // Quick cut on the J2000 direction (a generous cone around the field's diagonal).
@@ -31,7 +36,7 @@ std::vector<SeenStar> observe_real_sky(const RealSkyConfig& cfg, std::int64_t t_
     if (u.dot(boresight_i) < cone) continue;
     astro::StarPlace place{e.ra_rad, e.dec_rad, e.pmra_rad_per_yr, e.pmdec_rad_per_yr, e.parallax_rad};
     Vec3 s_f = ap.star_f(place);
-    if (cfg.atmosphere.pressure_hpa > 0.0) s_f = astro::add_refraction(s_f, up_f, cfg.atmosphere);
+    if (air.pressure_hpa > 0.0) s_f = astro::add_refraction(s_f, up_f, air);
     const Vec3 s_s = c_fs.transpose() * s_f;
     if (s_s.z() <= 0.0 || std::fabs(s_s.x() / s_s.z()) > tx || std::fabs(s_s.y() / s_s.z()) > ty) continue;
     SeenStar s;

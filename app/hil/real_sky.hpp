@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "astro/body.hpp"
 #include "astro/earth_orientation.hpp"
 #include "astro/refraction.hpp"
 #include "core/defaults.hpp"
@@ -23,7 +24,8 @@ struct RealSkyConfig {
   int max_stars = 10;
   double sigma_star_rad = defaults::kSigmaStarArcsec * kRadPerArcsec;
   astro::EarthOrientationParams eop{};
-  astro::Atmosphere atmosphere{};
+  astro::Atmosphere atmosphere{};  // on Mars its model is the CO2 one whatever it says
+  astro::BodyId body = astro::BodyId::kEarth;  // the body the site is on (docs/bodies.md)
 };
 
 struct SeenStar {
@@ -33,7 +35,8 @@ struct SeenStar {
   double mag = 0.0;
 };
 
-// The stars seen at t_utc_us by a tracker of attitude c_fs (F_S -> F_F) at the site.
+// The stars seen at t_utc_us by a tracker of attitude c_fs (F_S -> F_F, the body-fixed frame) at
+// the site: lat_rad is the latitude of the surface normal (geodetic, planetographic on Mars).
 // Returns an empty list when the epoch cannot be reduced.
 std::vector<SeenStar> observe_real_sky(const RealSkyConfig& cfg, std::int64_t t_utc_us,
                                        double lat_rad, double lon_rad, double h_m, const Mat3& c_fs,

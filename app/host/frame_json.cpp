@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "astro/body.hpp"
 #include "firmware/health_names.hpp"
 #include "host/fix_record.hpp"
 #include "protocol/commands.hpp"
@@ -226,6 +227,9 @@ nlohmann::ordered_json settings_to_json(const protocol::Settings& s) {
                {"talker", std::string{static_cast<char>(s.nmea.talker[0]), static_cast<char>(s.nmea.talker[1])}},
                {"sentences", s.nmea.sentences},
                {"every_nth", s.nmea.every_nth}};
+  // As the configuration names them (docs/file-formats.md); read_settings checked the code.
+  j["body"] = astro::body(static_cast<astro::BodyId>(s.body.body)).name;
+  j["height_m"] = s.body.height_m;
   return j;
 }
 

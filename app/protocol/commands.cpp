@@ -63,6 +63,7 @@ CommandOutcome apply_command(const Frame& f, const Settings& current, Settings& 
     case kCmdSetDeflection: return read_group(f, current, &Settings::deflection, next);
     case kCmdSetIntegrity: return read_group(f, current, &Settings::integrity, next);
     case kCmdSetNmea: return read_group(f, current, &Settings::nmea, next);
+    case kCmdSetBody: return read_group(f, current, &Settings::body, next);
     case kCmdGetSettings:
       if (f.payload_size != 0) o.reason = NakReason::kBadLength;
       else o.send_settings = true;

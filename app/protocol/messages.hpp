@@ -27,6 +27,7 @@ inline constexpr std::uint8_t kCmdSetLimits = 0x17;
 inline constexpr std::uint8_t kCmdSetDeflection = 0x18;
 inline constexpr std::uint8_t kCmdSetIntegrity = 0x19;
 inline constexpr std::uint8_t kCmdSetNmea = 0x1A;
+inline constexpr std::uint8_t kCmdSetBody = 0x1C;
 inline constexpr std::uint8_t kCmdGetSettings = 0x1E;
 inline constexpr std::uint8_t kCmdResetSettings = 0x1F;
 

@@ -16,7 +16,10 @@ bool is_rotation(const MountSettings& m) {
 }
 
 bool settings_consistent(const Settings& s) {
-  return is_rotation(s.mount) && s.integrity.incl_temp_min_c < s.integrity.incl_temp_max_c;
+  const bool airless = s.body.body == static_cast<std::uint8_t>(BodyCode::kMoon);
+  const bool on_earth = s.body.body == static_cast<std::uint8_t>(BodyCode::kEarth);
+  return is_rotation(s.mount) && s.integrity.incl_temp_min_c < s.integrity.incl_temp_max_c &&
+         !(airless && s.atmosphere.pressure_hpa > 0.0) && (on_earth || s.nmea.enabled == 0);
 }
 
 std::size_t write_settings(const Settings& s, std::uint8_t* out, std::size_t capacity) {

@@ -99,6 +99,20 @@ struct IntegritySettings {
   std::uint8_t incl_frozen_frames = 0; // identical readings in a row that mean frozen (0: off)
 };
 
+// docs/bodies.md: the body the sextant stands on and the observer's height above its reference
+// surface (diurnal aberration everywhere, and the planetocentric latitude on Mars).
+enum class BodyCode : std::uint8_t { kEarth = 0, kMars = 1, kMoon = 2 };  // = astro::BodyId
+inline constexpr std::uint8_t kBodyCodeMax = 2;
+// The heights a site can have: the Hellas floor (-8.2 km) to the Olympus Mons summit (21.9 km)
+// with margin; on the Earth and the Moon the same range holds every surface site.
+inline constexpr double kMinBodyHeightM = -12000.0;
+inline constexpr double kMaxBodyHeightM = 30000.0;
+
+struct BodySettings {
+  std::uint8_t body = 0;  // BodyCode
+  double height_m = 0.0;
+};
+
 struct Settings {
   CalibrationSettings calibration;
   std::uint8_t calibration_set = 0;  // 0 until a calibration is accepted (FIX flag bit 2)
@@ -111,6 +125,7 @@ struct Settings {
   LimitSettings limits;
   NmeaSettings nmea;  // layout 2
   IntegritySettings integrity;  // layout 3
+  BodySettings body;  // layout 4
 };
 
 // Field lists. V provides f64(double&, lo, hi), u8(std::uint8_t&, lo, hi) and
@@ -190,6 +205,11 @@ constexpr void visit_fields(IntegritySettings& i, V& v) {
   v.u8(i.incl_frozen_frames, 0, 255);
 }
 template <class V>
+constexpr void visit_fields(BodySettings& b, V& v) {
+  v.u8(b.body, 0, kBodyCodeMax);
+  v.f64(b.height_m, kMinBodyHeightM, kMaxBodyHeightM);
+}
+template <class V>
 constexpr void visit_fields(Settings& s, V& v) {
   visit_fields(s.calibration, v);
   v.u8(s.calibration_set, 0, 1);
@@ -202,6 +222,7 @@ constexpr void visit_fields(Settings& s, V& v) {
   visit_fields(s.limits, v);
   visit_fields(s.nmea, v);
   visit_fields(s.integrity, v);
+  visit_fields(s.body, v);
 }
 
 // Serialises fields in list order (little-endian, f64 as IEEE 754 binary64).
@@ -279,7 +300,9 @@ constexpr int encoded_size() {
 // C_SA must be a proper rotation: C C^T = I to 1e-6 and det C > 0.
 bool is_rotation(const MountSettings& m);
 
-// Fields in range but not together: C_SA not a rotation, the temperature range empty.
+// Fields in range but not together: C_SA not a rotation, the temperature range empty, an
+// atmosphere on the airless Moon (docs/bodies.md: a nonzero pressure there is an error), NMEA
+// output off the Earth (docs/nmea.md: a terrestrial format).
 bool settings_consistent(const Settings& s);
 
 // Every field in range and C_SA a rotation (settings from storage are checked like commands).
@@ -294,9 +317,10 @@ bool read_settings(const std::uint8_t* data, std::size_t n, Settings& out);
 // Layouts of the settings record. A new layout only appends groups at the end of Settings (and
 // of visit_fields), so the bytes of layout k are a prefix of those of layout k + 1. To add a
 // group: append it, bump kSettingsLayout, append its byte count to kLayoutBytes.
-//   1: calibration ... limits (334 bytes)   2: + nmea (5 bytes)
-inline constexpr std::uint16_t kSettingsLayout = 3;
-inline constexpr int kLayoutBytes[kSettingsLayout + 1] = {0, 334, 339, 389};
+//   1: calibration ... limits (334 bytes)   2: + nmea (5 bytes)   3: + integrity (50 bytes)
+//   4: + body (9 bytes; an older record reads as on the Earth at height 0)
+inline constexpr std::uint16_t kSettingsLayout = 4;
+inline constexpr int kLayoutBytes[kSettingsLayout + 1] = {0, 334, 339, 389, 398};
 static_assert(kLayoutBytes[kSettingsLayout] == encoded_size<Settings>(),
               "a group was added to Settings: bump kSettingsLayout and extend kLayoutBytes");
 

@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "astro/body.hpp"
 #include "calib/calibrate.hpp"
 #include "calib/campaign_from_log.hpp"
 #include "calib/campaign_json.hpp"
@@ -87,7 +88,7 @@ int run_calibrate(int argc, char** argv) {
   app.add_option("--log", log_path, "observation log (JSON Lines)")->required();
   // The calibration site is surveyed truth: all three coordinates, none defaulted.
   SiteOptions site_options(app, SiteHeight::kRequired, SiteNeed::kRequired);
-  add_body_option(app, body);
+  add_every_body_option(app, body);
   auto* fit_opt = app.add_option("--fit", fit_list, "comma-separated parameters to fit (default all)");
   app.add_option("--omit", omit_list, "comma-separated parameters to hold at the start")
       ->excludes(fit_opt);
@@ -152,8 +153,13 @@ int run_calibrate(int argc, char** argv) {
   std::fprintf(stderr, "dss calibrate: reading %s\n", log_path.c_str());
   calib::Campaign campaign;
   calib::LogCampaignStats stats;
-  if (!calib::campaign_from_log(log, config, site, calib::LogCampaignOptions{}, campaign, stats,
-                                error)) {
+  calib::LogCampaignOptions campaign_options;
+  // --body, else the configuration's "body" (docs/bodies.md).
+  if (!astro::body_from_name(app.count("--body") > 0 ? body : config.body, campaign_options.body)) {
+    std::fprintf(stderr, "dss calibrate: unknown body '%s'\n", config.body.c_str());
+    return kExitUsage;
+  }
+  if (!calib::campaign_from_log(log, config, site, campaign_options, campaign, stats, error)) {
     std::fprintf(stderr, "dss calibrate: %s: %s\n", log_path.c_str(), error.c_str());
     return 1;
   }

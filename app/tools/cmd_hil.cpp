@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "astro/body.hpp"
 #include "core/geodesy.hpp"
 #include "emulators/runner.hpp"
 #include "emulators/st16_device.hpp"
@@ -158,7 +159,7 @@ int run_hil(int argc, char** argv) {
   auto* random_site = app.add_flag("--random-site", o.random_site,
                                    "draw the site from --seed (latitude within +-53 deg)");
   for (const auto& name : {"--lat-deg", "--lon-deg", "--h-m", "--site"}) random_site->excludes(name);
-  add_body_option(app, o.body);
+  add_every_body_option(app, o.body);
   app.add_option("--heading-deg", o.heading_deg, "azimuth of the inclinometer x axis (default: random)");
   app.add_option("--beta-deg", o.beta_deg, "inclinometer tilt beta")->check(CLI::Range(-20.0, 20.0));
   app.add_option("--gamma-deg", o.gamma_deg, "inclinometer tilt gamma")->check(CLI::Range(-20.0, 20.0));
@@ -191,6 +192,11 @@ int run_hil(int argc, char** argv) {
   o.lat_deg = site_options.site.lat_deg;
   o.lon_deg = site_options.site.lon_deg;
   o.h_m = site_options.site.h_m;
+  if (o.h_m < protocol::kMinBodyHeightM || o.h_m > protocol::kMaxBodyHeightM) {
+    std::fprintf(stderr, "dss hil: --h-m %g is outside the firmware's height range [%g, %g] m (SET_BODY)\n",
+                 o.h_m, protocol::kMinBodyHeightM, protocol::kMaxBodyHeightM);
+    return 2;
+  }
   if (app.count("--t0-utc-us") == 0) o.t0_utc_us = epoch.utc.t_utc_us;
   o.sigma_star_arcsec = noise.sigma_star_arcsec;
   o.sigma_incl_arcsec = noise.sigma_incl_arcsec;
@@ -200,15 +206,23 @@ int run_hil(int argc, char** argv) {
     return 2;
   }
 
-  // The scene.
+  // The scene. Off the Earth --lat-deg is planetocentric (docs/bodies.md); the scene and the sky
+  // stand on the surface normal, the planetographic latitude.
+  astro::BodyId body_id = astro::BodyId::kEarth;
+  astro::body_from_name(o.body, body_id);
+  const astro::Body& body = astro::body(body_id);
   std::mt19937_64 rng(o.seed);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   const double random_lat_deg = std::asin(1.6 * u01(rng) - 0.8) * kDegPerRad;
   const double random_lon_deg = 360.0 * u01(rng) - 180.0;
   if (o.random_site) o.lat_deg = random_lat_deg, o.lon_deg = random_lon_deg, o.h_m = 0.0;
   if (std::isnan(o.heading_deg)) o.heading_deg = 360.0 * u01(rng);
+  const double normal_lat_deg =
+      body.planetocentric_latitude
+          ? astro::planetographic_from_planetocentric_rad(body.surface, o.lat_deg * kRadPerDeg, o.h_m) * kDegPerRad
+          : o.lat_deg;
   emu::SceneConfig sc;
-  sc.lat_deg = o.lat_deg;
+  sc.lat_deg = normal_lat_deg;
   sc.lon_deg = o.lon_deg;
   sc.heading_deg = o.heading_deg;
   sc.beta_deg = o.beta_deg;
@@ -222,13 +236,14 @@ int run_hil(int argc, char** argv) {
   sky.mag_limit = DSS_FIRMWARE_CATALOG_VMAX;
   sky.max_stars = o.stars;
   sky.sigma_star_rad = o.sigma_star_arcsec * kRadPerArcsec;
-  const double lat_rad = o.lat_deg * kRadPerDeg, lon_rad = o.lon_deg * kRadPerDeg;
+  sky.body = body_id;
+  const double lat_rad = normal_lat_deg * kRadPerDeg, lon_rad = o.lon_deg * kRadPerDeg;
   emu::SceneModel scene(sc, std::make_unique<hil::RealSkySource>(sky, lat_rad, lon_rad, o.h_m));
   emu::St16Device tracker_dev(scene);
   emu::TiltDevice tilt_dev(scene);
   if (!o.truth_path.empty()) {
     std::ofstream t(o.truth_path);
-    t << nlohmann::json{{"lat_deg", o.lat_deg}, {"lon_deg", o.lon_deg}, {"h_m", o.h_m}}.dump() << "\n";
+    t << nlohmann::json{{"lat_deg", o.lat_deg}, {"lon_deg", o.lon_deg}, {"h_m", o.h_m}, {"body", o.body}}.dump() << "\n";
     if (!t) {
       std::fprintf(stderr, "dss hil: cannot write %s\n", o.truth_path.c_str());
       return 1;
@@ -303,8 +318,8 @@ int run_hil(int argc, char** argv) {
     std::fprintf(stderr, "dss hil: cannot start %s\n", cmd[0].c_str());
     return 1;
   }
-  std::fprintf(stderr, "dss hil: %s firmware, site lat %.6f lon %.6f deg, heading %.1f deg, %d stars, "
-               "sigma %.1f\"/%.1f\"\n", o.host ? "host" : "QEMU", o.lat_deg, o.lon_deg, o.heading_deg,
+  std::fprintf(stderr, "dss hil: %s firmware, %s site lat %.6f lon %.6f deg, heading %.1f deg, %d stars, "
+               "sigma %.1f\"/%.1f\"\n", o.host ? "host" : "QEMU", o.body.c_str(), o.lat_deg, o.lon_deg, o.heading_deg,
                o.stars, o.sigma_star_arcsec, o.sigma_incl_arcsec);
 
   std::FILE* raw = o.raw_path.empty() ? nullptr : std::fopen(o.raw_path.c_str(), "wb");
@@ -348,7 +363,7 @@ int run_hil(int argc, char** argv) {
           time_sent_us = 0;
         }
         if (j["type"] == "fix") {
-          add_error_against_truth(j, truth);
+          add_error_against_truth(j, truth, body.surface);
           summary.add(j);
           if (plot.wanted()) plot.add(j);
         } else if (j["type"] == "settings") {
@@ -438,6 +453,9 @@ int run_hil(int argc, char** argv) {
       protocol::BatchSettings batch;
       batch.frames_per_fix = static_cast<std::uint8_t>(o.pool);
       commands.send(protocol::kCmdSetBatch, p, protocol::encode_group(batch, p, sizeof p));
+      // The body and the site's height (docs/bodies.md), before anything that depends on them.
+      const protocol::BodySettings body_settings{static_cast<std::uint8_t>(body_id), o.h_m};
+      commands.send(protocol::kCmdSetBody, p, protocol::encode_group(body_settings, p, sizeof p));
       if (want_nmea) {
         protocol::NmeaSettings nm;
         nm.enabled = 1;

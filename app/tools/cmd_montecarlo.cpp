@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "astro/body.hpp"
 #include "sim/catalog_sky.hpp"
 #include "sim/montecarlo.hpp"
 #include "sim/performance_map.hpp"
@@ -366,7 +367,7 @@ int run_montecarlo(int argc, char** argv) {
                  "(uniform sky with the real sky's counts per magnitude)")
       ->check(CLI::IsMember({"catalog", "synthetic"}));
   SiteOptions site_options(app, SiteHeight::kNone, SiteNeed::kDefaulted);
-  add_body_option(app, o.body);
+  add_every_body_option(app, o.body);
   app.add_option("--era-deg", o.era_deg, "Earth rotation angle (which sky is overhead)");
   app.add_option("--max-stars", o.max_stars, "brightest stars used per image")
       ->check(CLI::Range(3, kMaxStars));
@@ -424,8 +425,16 @@ int run_montecarlo(int argc, char** argv) {
     return 1;
   }
 
+  // Off the Earth the site's latitude is planetocentric (docs/bodies.md); the geometry stands on
+  // the surface normal, and every metre is on the body's surface (1" = 16.4 m on Mars).
+  astro::BodyId body_id = astro::BodyId::kEarth;
+  astro::body_from_name(o.body, body_id);
+  const astro::Body& body = astro::body(body_id);
   SweepConfig config;
+  config.surface = body.surface;
   config.lat_rad = site_options.site.lat_deg * kRadPerDeg;
+  if (body.planetocentric_latitude)
+    config.lat_rad = astro::planetographic_from_planetocentric_rad(body.surface, config.lat_rad, 0.0);
   config.lon_rad = site_options.site.lon_deg * kRadPerDeg;
   config.era_rad = o.era_deg * kRadPerDeg;
   config.max_stars = o.max_stars;
@@ -439,8 +448,8 @@ int run_montecarlo(int argc, char** argv) {
   const Timer sky_timer;
   const sim::StarListSky sky = o.sky == "catalog" ? sim::make_catalog_sky(o.mag_limit)
                                                   : sim::make_synthetic_sky(o.mag_limit, o.seed);
-  std::fprintf(stderr, "dss montecarlo: sky: %s, %zu stars V <= %.1f (%.2f s); camera %.1f x %.1f deg\n",
-               o.sky.c_str(), sky.stars().size(), o.mag_limit, sky_timer.seconds(),
+  std::fprintf(stderr, "dss montecarlo: %s, 1\" = %.2f m; sky: %s, %zu stars V <= %.1f (%.2f s); camera %.1f x %.1f deg\n",
+               o.body.c_str(), sim::noise_m_from_rad(config, kRadPerArcsec), o.sky.c_str(), sky.stars().size(), o.mag_limit, sky_timer.seconds(),
                config.camera.full_fov_x_rad() * kDegPerRad,
                config.camera.full_fov_y_rad() * kDegPerRad);
   if (sky.stars().size() < 3) {

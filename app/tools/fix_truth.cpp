@@ -43,11 +43,15 @@ nlohmann::ordered_json truth_to_json(const Truth& truth) {
 }
 
 void add_error_against_truth(nlohmann::ordered_json& fix, const Truth& truth) {
+  add_error_against_truth(fix, truth, kWgs84);
+}
+
+void add_error_against_truth(nlohmann::ordered_json& fix, const Truth& truth, const Ellipsoid& surface) {
   if (fix.value("type", "") != "fix" || fix.value("valid", false) != true) return;
   const double lat_rad = truth.lat_deg * kRadPerDeg, lon_rad = truth.lon_deg * kRadPerDeg;
   const double e = great_circle_rad(fix["lat_deg"].get<double>() * kRadPerDeg,
                                     fix["lon_deg"].get<double>() * kRadPerDeg, lat_rad, lon_rad) *
-                   mean_radius_m(kWgs84, lat_rad);
+                   mean_radius_m(surface, lat_rad);
   fix["error_m"] = e;
   fix["within_3_sigma"] = e <= 3.0 * fix["sigma_geo_m"].get<double>();
 }

@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/geodesy.hpp"
+
 namespace dss::tools {
 
 struct Truth {
@@ -23,5 +25,7 @@ nlohmann::ordered_json truth_to_json(const Truth& truth);
 // Adds "error_m" (great-circle distance to the truth, Gaussian mean radius of WGS84 at the truth)
 // and "within_3_sigma" (error_m <= 3 sigma_geo_m) to a valid fix line; others are left alone.
 void add_error_against_truth(nlohmann::ordered_json& fix, const Truth& truth);
+// The same on another body's reference surface (its Gaussian mean radius at the truth).
+void add_error_against_truth(nlohmann::ordered_json& fix, const Truth& truth, const Ellipsoid& surface);
 
 }  // namespace dss::tools

@@ -1,8 +1,10 @@
 #include "tools/shared_options.hpp"
 
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <span>
 #include <sstream>
 
 #include "host/observation_log.hpp"
@@ -163,13 +165,15 @@ CLI::Option* add_seed_option(CLI::App& app, std::uint64_t& seed) {
       ->capture_default_str();
 }
 
-CLI::Option* add_body_option(CLI::App& app, std::string& body) {
+namespace {
+
+CLI::Option* add_body_option_of(CLI::App& app, std::string& body, std::span<const std::string_view> bodies) {
   std::string known;
-  for (const std::string_view b : kKnownBodies) known += (known.empty() ? "" : ", ") + std::string(b);
-  body = std::string(kKnownBodies[0]);
+  for (const std::string_view b : bodies) known += (known.empty() ? "" : ", ") + std::string(b);
+  body = std::string(bodies[0]);
   const CLI::Validator is_known(
-      [known](std::string& value) -> std::string {
-        for (const std::string_view b : kKnownBodies) {
+      [known, bodies](std::string& value) -> std::string {
+        for (const std::string_view b : bodies) {
           if (value == b) return "";
         }
         return "unknown body '" + value + "' (known: " + known + ")";
@@ -178,6 +182,14 @@ CLI::Option* add_body_option(CLI::App& app, std::string& body) {
   return app.add_option("--body", body, "the body the site is on (known: " + known + ")")
       ->check(is_known)
       ->capture_default_str();
+}
+
+}  // namespace
+
+CLI::Option* add_body_option(CLI::App& app, std::string& body) { return add_body_option_of(app, body, kKnownBodies); }
+
+CLI::Option* add_every_body_option(CLI::App& app, std::string& body) {
+  return add_body_option_of(app, body, kEveryBody);
 }
 
 void add_epoch_option(CLI::App& app, Epoch& epoch, const std::string& extra_names) {

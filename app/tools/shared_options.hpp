@@ -24,6 +24,9 @@ inline constexpr double kMaxSiteHeightM = 100000.0;
 
 // The bodies the tools know (--body); the first is the default.
 inline constexpr std::string_view kKnownBodies[] = {"earth"};
+// Every body of the registry (astro/body.hpp), for the subcommands that handle each of them
+// (hil, montecarlo, calibrate); the first is the default.
+inline constexpr std::string_view kEveryBody[] = {"earth", "mars", "moon"};
 
 enum class SiteHeight : std::uint8_t { kNone, kOptional, kRequired };
 enum class SiteNeed : std::uint8_t { kDefaulted, kRequired };
@@ -82,6 +85,8 @@ CLI::Option* add_seed_option(CLI::App& app, std::uint64_t& seed);
 
 // --body NAME: one of kKnownBodies; anything else is a usage error naming them.
 CLI::Option* add_body_option(CLI::App& app, std::string& body);
+// --body NAME: one of kEveryBody.
+CLI::Option* add_every_body_option(CLI::App& app, std::string& body);
 
 // --epoch ISO8601 (UTC, ...Z), with extra names a command kept (e.g. "--start").
 struct Epoch {

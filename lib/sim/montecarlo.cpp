@@ -28,11 +28,11 @@ const char* to_string(TiltModel m) {
 }
 
 double noise_m_from_rad(const SweepConfig& config, double angle_rad) {
-  return angle_rad * mean_radius_m(kWgs84, config.lat_rad);
+  return angle_rad * mean_radius_m(config.surface, config.lat_rad);
 }
 
 double noise_rad_from_m(const SweepConfig& config, double distance_m) {
-  return distance_m / mean_radius_m(kWgs84, config.lat_rad);
+  return distance_m / mean_radius_m(config.surface, config.lat_rad);
 }
 
 namespace {
@@ -71,10 +71,10 @@ void tangent_pair(const Vec3& v, Vec3& a, Vec3& b) {
   b = v.cross(a);
 }
 
-double unit_sigma_geo_m2(const StarBatch& batch, const GravitySolution& sol, double star_rad,
-                         double incl_rad) {
+double unit_sigma_geo_m2(const StarBatch& batch, const GravitySolution& sol, const Ellipsoid& surface,
+                         double star_rad, double incl_rad) {
   FixCovariance cov;
-  if (fix_covariance(batch, sol, NoiseModel{star_rad, incl_rad}, kWgs84, cov) != Status::kOk) {
+  if (fix_covariance(batch, sol, NoiseModel{star_rad, incl_rad}, surface, cov) != Status::kOk) {
     return 0.0;
   }
   return cov.sigma_geo_m * cov.sigma_geo_m;
@@ -122,13 +122,13 @@ void simulate_images(const Geometry& geo, const SweepConfig& config, const StepS
     const Status solved = config.unit_norm ? solve_gravity_unit_norm(batch, options, sol)
                                            : solve_gravity(batch, options, sol);
     if (solved != Status::kOk ||
-        fix_covariance(batch, sol, noise, kWgs84, cov) != Status::kOk) {
+        fix_covariance(batch, sol, noise, config.surface, cov) != Status::kOk) {
       ++acc.failed;
       continue;
     }
     const GeoAngles ll = lat_lon_from_gravity_f(sol.g_f);
     const Vec2 e =
-        north_east_offset_m(kWgs84, config.lat_rad, config.lon_rad, ll.lat_rad, ll.lon_rad);
+        north_east_offset_m(config.surface, config.lat_rad, config.lon_rad, ll.lat_rad, ll.lon_rad);
     acc.pred += cov.cov_north_east_m2;
     acc.emp += e * e.transpose();
     acc.err += e;
@@ -228,8 +228,8 @@ Geometry make_geometry(const SkySource& sky, const SweepConfig& config,
   GravitySolution sol;
   geo.status = solve_gravity(geo.clean, SolveOptions{}, sol);
   if (geo.status != Status::kOk) return geo;
-  geo.star_m2_per_arcsec2 = unit_sigma_geo_m2(geo.clean, sol, kRadPerArcsec, 0.0);
-  geo.incl_m2_per_arcsec2 = unit_sigma_geo_m2(geo.clean, sol, 0.0, kRadPerArcsec);
+  geo.star_m2_per_arcsec2 = unit_sigma_geo_m2(geo.clean, sol, config.surface, kRadPerArcsec, 0.0);
+  geo.incl_m2_per_arcsec2 = unit_sigma_geo_m2(geo.clean, sol, config.surface, 0.0, kRadPerArcsec);
   return geo;
 }
 

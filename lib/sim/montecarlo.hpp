@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/defaults.hpp"
+#include "core/geodesy.hpp"
 #include "core/star_batch.hpp"
 #include "core/status.hpp"
 #include "core/types.hpp"
@@ -43,7 +44,10 @@ struct OrientationSpec {
 };
 
 struct SweepConfig {
-  double lat_rad = defaults::kSiteLatDeg * kRadPerDeg;  // geodetic site
+  // The site on the body's reference surface (docs/bodies.md): lat_rad is the latitude of the
+  // surface normal (geodetic; planetographic on Mars), and metres are on `surface`.
+  Ellipsoid surface = kWgs84;
+  double lat_rad = defaults::kSiteLatDeg * kRadPerDeg;
   double lon_rad = defaults::kSiteLonDeg * kRadPerDeg;
   double era_rad = 0.0;  // Earth rotation angle: C_FI = R3(era) places the sky over the site
   Mat3 c_sa = Mat3::Identity();

@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
         case kCmdSetLimits: n = encode_group(s.limits, payload, sizeof payload); break;
         case kCmdSetDeflection: n = encode_group(s.deflection, payload, sizeof payload); break;
         case kCmdSetNmea: n = encode_group(s.nmea, payload, sizeof payload); break;
+        case kCmdSetBody: n = encode_group(s.body, payload, sizeof payload); break;
         case kCmdSetTime: n = encode_set_time(1700000000000000LL, payload, sizeof payload); break;
         default: n = rng() % 64; for (std::size_t i = 0; i < n; ++i) payload[i] = static_cast<std::uint8_t>(rng());
       }

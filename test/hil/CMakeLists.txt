@@ -17,7 +17,12 @@ if(DSS_QEMU_SYSTEM_ARM AND EXISTS ${DSS_TEST_PYTHON} AND TARGET dss)
     COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py $<TARGET_FILE:dss> faults)
   add_test(NAME hil.nominal_host_build
     COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py $<TARGET_FILE:dss> nominal --host)
-  set_tests_properties(hil.nominal_in_qemu hil.faults_in_qemu hil.nominal_host_build PROPERTIES
+  add_test(NAME hil.mars_in_qemu
+    COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py $<TARGET_FILE:dss> mars)
+  add_test(NAME hil.mars_host_build
+    COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py $<TARGET_FILE:dss> mars --host)
+  set_tests_properties(hil.nominal_in_qemu hil.faults_in_qemu hil.nominal_host_build hil.mars_in_qemu
+    hil.mars_host_build PROPERTIES
     TIMEOUT 300 LABELS "firmware;hil" PASS_REGULAR_EXPRESSION "hil [a-z]+: passed"
     RUN_SERIAL TRUE)  # real-time links: a parallel test would starve QEMU
 endif()

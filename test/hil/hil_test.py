@@ -4,6 +4,10 @@
   hil_test.py DSS nominal [--host]  >= 60 frames at the paper's noise: every fix decodable and
                                     valid, each within 3 sigma_geo of the truth, RMS <= 300 m
                                     (--host: the host build, 24 frames)
+  hil_test.py DSS mars [--host]     16 frames at Jezero crater on Mars (planetocentric 18.4447 N,
+                                    77.4508 E, 2.6 km below the ellipsoid) at the paper's noise:
+                                    the firmware holds body Mars and the height (SET_BODY, read
+                                    back), every fix after the start valid and within 3 sigma_geo
   hil_test.py DSS faults            faults on every link: bytes dropped and flipped on both sensor
                                     links, the inclinometer unplugged for 5 s, the tracker stalled
                                     for 5 s, bits flipped on the fix link, a corrupted command; the
@@ -64,6 +68,29 @@ def nominal(dss, host):
     check(not any(f["default_calibration"] for f in fixes[2:]), "fixes no longer flag the default calibration")
 
 
+def mars(dss, host):
+    frames = 16
+    args = ["--frames", str(frames), "--seed", "4", "--body", "mars", "--lat-deg", "18.4447",
+            "--lon-deg", "77.4508", "--h-m", "-2600", "--quiet-status"] + (["--host"] if host else [])
+    rc, lines, _ = run(dss, args, 200)
+    check(rc == 0, "dss hil --body mars ran to the end")
+    settings = [l for l in lines if l["type"] == "settings"]
+    check(settings and settings[0]["body"] == "mars" and settings[0]["height_m"] == -2600.0,
+          "the firmware holds body mars at -2600 m (SETTINGS read-back)")
+    fixes = [l for l in lines if l["type"] == "fix"]
+    first_valid = next(i for i, f in enumerate(fixes) if f["valid"])
+    check(first_valid <= 3, f"{first_valid} invalid fixes before the first inclinometer reading")
+    fixes = fixes[first_valid:]
+    check(len(fixes) >= frames - 4 and all(f["valid"] for f in fixes),
+          f"{len(fixes)} valid fixes after the start, every one valid")
+    check(all(f["within_3_sigma"] for f in fixes),
+          "every Mars fix within 3 sigma_geo of the truth (worst %.2f sigma)"
+          % max(f["error_m"] / f["sigma_geo_m"] for f in fixes))
+    # The paper's 7.2"/3.6" sensors give some 100 m on the Earth; on Mars 1" is 16.4 m, not 30.9 m.
+    mean_sigma = sum(f["sigma_geo_m"] for f in fixes) / len(fixes)
+    check(20.0 < mean_sigma < 150.0, f"mean sigma_geo {mean_sigma:.1f} m on Mars's scale")
+
+
 def faults(dss):
     args = ["--frames", "80", "--seed", "5", "--random-site",
             "--tracker-drop", "0.0005", "--tracker-flip", "0.0005",
@@ -118,6 +145,8 @@ if __name__ == "__main__":
     dss, mode = sys.argv[1], sys.argv[2]
     if mode == "nominal":
         nominal(dss, "--host" in sys.argv[3:])
+    elif mode == "mars":
+        mars(dss, "--host" in sys.argv[3:])
     elif mode == "faults":
         faults(dss)
     else:

@@ -158,7 +158,8 @@ TEST(Settings, GroupSizesAreThoseOfProtocolMd) {
   EXPECT_EQ(encoded_size<DeflectionSettings>(), 16);
   EXPECT_EQ(encoded_size<NmeaSettings>(), 5);
   EXPECT_EQ(encoded_size<IntegritySettings>(), 50);
-  EXPECT_EQ(encoded_size<Settings>(), 389);
+  EXPECT_EQ(encoded_size<BodySettings>(), 9);
+  EXPECT_EQ(encoded_size<Settings>(), 398);
 }
 
 TEST(Commands, SetNmeaChecksEveryField) {
@@ -191,6 +192,68 @@ TEST(Commands, SetNmeaChecksEveryField) {
   Bytes p = payload_of(n);
   p.push_back(0);
   EXPECT_EQ(apply_command(frame_of(kCmdSetNmea, p), current, next).reason, NakReason::kBadLength);
+}
+
+TEST(Commands, SetBodyChecksItsFieldsAndTheAirOfTheBody) {
+  const Settings current;
+  Settings next;
+  BodySettings b;
+  b.body = static_cast<std::uint8_t>(BodyCode::kMars);
+  b.height_m = -4500.0;  // Gale crater floor
+  const CommandOutcome ok = apply_command(frame_of(kCmdSetBody, payload_of(b)), current, next);
+  ASSERT_EQ(ok.reason, NakReason::kNone);
+  EXPECT_TRUE(ok.settings_changed);
+  EXPECT_EQ(next.body.body, 1);
+  EXPECT_EQ(next.body.height_m, -4500.0);
+  EXPECT_EQ(next.noise.sigma_star_arcsec, current.noise.sigma_star_arcsec);  // the rest kept
+  // Field 0: body 0..2; field 1: height within [-12 km, 30 km], finite.
+  struct Bad {
+    std::uint8_t body;
+    double height_m;
+    int field;
+    NakReason reason;
+  };
+  const Bad bad[] = {{3, 0.0, 0, NakReason::kOutOfRange},
+                     {255, 0.0, 0, NakReason::kOutOfRange},
+                     {1, -12000.5, 1, NakReason::kOutOfRange},
+                     {1, 30000.5, 1, NakReason::kOutOfRange},
+                     {1, std::numeric_limits<double>::quiet_NaN(), 1, NakReason::kNotFinite},
+                     {2, std::numeric_limits<double>::infinity(), 1, NakReason::kNotFinite}};
+  for (const Bad& x : bad) {
+    Settings untouched;
+    const CommandOutcome o = apply_command(frame_of(kCmdSetBody, payload_of(BodySettings{x.body, x.height_m})),
+                                           current, untouched);
+    EXPECT_EQ(o.reason, x.reason) << int(x.body) << " " << x.height_m;
+    EXPECT_EQ(o.field, x.field);
+    EXPECT_FALSE(o.settings_changed);
+  }
+  EXPECT_EQ(apply_command(frame_of(kCmdSetBody, Bytes(8, 0)), current, next).reason, NakReason::kBadLength);
+  // The Moon has no air: with a pressure set, moving there is refused (and a pressure there too).
+  Settings with_air;
+  with_air.atmosphere.pressure_hpa = 1013.25;
+  const BodySettings moon{static_cast<std::uint8_t>(BodyCode::kMoon), 0.0};
+  EXPECT_EQ(apply_command(frame_of(kCmdSetBody, payload_of(moon)), with_air, next).reason, NakReason::kInconsistent);
+  Settings on_moon;
+  on_moon.body = moon;
+  AtmosphereSettings air;
+  air.pressure_hpa = 6.0;
+  EXPECT_EQ(apply_command(frame_of(kCmdSetAtmosphere, payload_of(air)), on_moon, next).reason,
+            NakReason::kInconsistent);
+  // Mars has a CO2 atmosphere of a few hPa.
+  Settings on_mars;
+  on_mars.body = b;
+  air.pressure_hpa = 7.5;
+  air.temp_c = -60.0;
+  EXPECT_EQ(apply_command(frame_of(kCmdSetAtmosphere, payload_of(air)), on_mars, next).reason, NakReason::kNone);
+  // NMEA 0183 is terrestrial (docs/nmea.md): not enabled off the Earth, no body change while on.
+  NmeaSettings nmea;
+  nmea.enabled = 1;
+  EXPECT_EQ(apply_command(frame_of(kCmdSetNmea, payload_of(nmea)), on_mars, next).reason, NakReason::kInconsistent);
+  Settings nmea_on;
+  nmea_on.nmea.enabled = 1;
+  EXPECT_EQ(apply_command(frame_of(kCmdSetBody, payload_of(b)), nmea_on, next).reason, NakReason::kInconsistent);
+  EXPECT_EQ(apply_command(frame_of(kCmdSetBody, payload_of(BodySettings{0, 2000.0})), nmea_on, next).reason,
+            NakReason::kNone);
 }
 
 TEST(Settings, RecordRoundTripsAndIsChecked) {

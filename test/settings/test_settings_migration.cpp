@@ -108,3 +108,41 @@ TEST(SettingsMigration, MislabelledOrUnknownLayoutsAreRefused) {
   EXPECT_TRUE(protocol::read_settings_layout(1, kLayout1Record + 6, sizeof kLayout1Record - 6, out));
   EXPECT_FALSE(protocol::read_settings_layout(0, kLayout1Record + 6, sizeof kLayout1Record - 6, out));
 }
+
+TEST(SettingsMigration, Layout3RecordLoadsOnTheEarthAtHeightZero) {
+  // A layout-3 record (calibration ... integrity, 389 bytes) is the current record without the
+  // body group: it loads as on the Earth at height 0, and the next save stores layout 4.
+  protocol::Settings written;
+  written.noise.sigma_star_arcsec = 4.5;
+  written.integrity.max_excluded = 3;
+  written.body.body = static_cast<std::uint8_t>(protocol::BodyCode::kMars);  // not in layout 3
+  written.body.height_m = 1500.0;
+  std::uint8_t full[protocol::encoded_size<protocol::Settings>()];
+  ASSERT_EQ(protocol::write_settings(written, full, sizeof full), sizeof full);
+  std::vector<std::uint8_t> rec(6);
+  protocol::ByteWriter header(rec.data(), rec.size());
+  header.u16(3);
+  header.u32(1);
+  rec.insert(rec.end(), full, full + protocol::kLayoutBytes[3]);
+  ASSERT_EQ(protocol::kLayoutBytes[3], 389);
+  ASSERT_EQ(protocol::kLayoutBytes[4], 398);
+
+  FakeBlockStorage flash(2, 512);
+  ASSERT_EQ(flash.write(0, rec), StorageStatus::kOk);
+  SettingsStore store(flash);
+  protocol::Settings s;
+  s.body.body = 2;  // overwritten by the load
+  ASSERT_EQ(store.load(s).source, LoadSource::kSlot0);
+  EXPECT_EQ(s.noise.sigma_star_arcsec, 4.5);
+  EXPECT_EQ(s.integrity.max_excluded, 3);
+  EXPECT_EQ(s.body.body, static_cast<std::uint8_t>(protocol::BodyCode::kEarth));
+  EXPECT_EQ(s.body.height_m, 0.0);
+
+  s.body = written.body;
+  ASSERT_EQ(store.save(s), StorageStatus::kOk);
+  SettingsStore rebooted(flash);
+  protocol::Settings back;
+  ASSERT_EQ(rebooted.load(back).source, LoadSource::kSlot1);
+  EXPECT_EQ(back.body.body, static_cast<std::uint8_t>(protocol::BodyCode::kMars));
+  EXPECT_EQ(back.body.height_m, 1500.0);
+}

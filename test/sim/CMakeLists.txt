@@ -1,5 +1,5 @@
 add_executable(dss_sim_tests test_montecarlo.cpp)
-target_link_libraries(dss_sim_tests PRIVATE dss_sim GTest::gtest_main dss_warnings)
+target_link_libraries(dss_sim_tests PRIVATE dss_sim dss_astro GTest::gtest_main dss_warnings)
 gtest_discover_tests(dss_sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 add_executable(dss_sim_accuracy_tests test_covariance_accuracy.cpp)

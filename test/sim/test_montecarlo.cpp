@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "astro/body.hpp"
 #include "core/frames.hpp"
 #include "core/rotations.hpp"
 #include "sim/montecarlo.hpp"
@@ -155,6 +156,35 @@ TEST(PerformanceMap, EmpiricalSplitAgreesWithPrediction) {
               pred.sigma_geo_m(steps[12].sigma_star_rad * kArcsecPerRad,
                                steps[12].sigma_incl_rad * kArcsecPerRad),
               0.02 * std::sqrt(r.pred_cov_m2.trace()));
+}
+
+// On Mars and the Moon (docs/bodies.md): metres on the body's own surface, and at the paper's
+// noise (7.2" star, 3.6" inclinometer) the reported sigma_geo within 10 % of the scatter.
+TEST(MonteCarlo, OnMarsAndTheMoonSigmaGeoMatchesTheScatter) {
+  struct Case {
+    const astro::Body* body;
+    double lat_deg;
+    double metres_per_arcsec;
+  };
+  const Case cases[] = {{&astro::kMarsBody, 18.4447, 16.4}, {&astro::kMoonBody, 0.6875, 8.4}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.body->name);
+    SweepConfig config;
+    config.surface = c.body->surface;
+    config.lat_rad = astro::planetographic_from_planetocentric_rad(c.body->surface, c.lat_deg * kRadPerDeg, 0.0);
+    EXPECT_NEAR(noise_m_from_rad(config, kRadPerArcsec), c.metres_per_arcsec, 0.05);
+    OrientationSpec orient;
+    orient.random_sky = true;
+    const StepSpec step{7.2 * kRadPerArcsec, 3.6 * kRadPerArcsec, 20, 200, false};
+    const auto results = run_sweep(synthetic_sky(), config, orient, {&step, 1}, {}, {});
+    ASSERT_EQ(results.size(), 1u);
+    const StepResult& r = results.front();
+    EXPECT_GE(r.n_fixes, 3900);
+    const double pred = std::sqrt(r.pred_cov_m2.trace()), emp = std::sqrt(r.emp_cov_m2.trace());
+    std::printf("%s: sigma_geo predicted %.1f m, scatter %.1f m (%d fixes)\n", c.body->name, pred, emp,
+                r.n_fixes);
+    EXPECT_NEAR(pred / emp, 1.0, 0.10);
+  }
 }
 
 // The ziggurat's deviates have the moments and tails of N(0, 1).
