@@ -4,8 +4,8 @@
   hil_test.py DSS nominal [--host]  >= 60 frames at the paper's noise: every fix decodable and
                                     valid, each within 3 sigma_geo of the truth, RMS <= 300 m
                                     (--host: the host build, 24 frames)
-  hil_test.py DSS mars [--host]     16 frames at Jezero crater on Mars (planetocentric 18.4447 N,
-                                    77.4508 E, 2.6 km below the ellipsoid) at the paper's noise:
+  hil_test.py DSS mars [--host]     16 frames on the Olympus Mons flank (planetocentric 18.65 N,
+                                    133.8 W, 15 km above the ellipsoid) at the paper's noise:
                                     the firmware holds body Mars and the height (SET_BODY, read
                                     back), every fix after the start valid and within 3 sigma_geo
   hil_test.py DSS faults            faults on every link: bytes dropped and flipped on both sensor
@@ -70,13 +70,13 @@ def nominal(dss, host):
 
 def mars(dss, host):
     frames = 16
-    args = ["--frames", str(frames), "--seed", "4", "--body", "mars", "--lat-deg", "18.4447",
-            "--lon-deg", "77.4508", "--h-m", "-2600", "--quiet-status"] + (["--host"] if host else [])
+    args = ["--frames", str(frames), "--seed", "4", "--body", "mars", "--lat-deg", "18.65",
+            "--lon-deg", "-133.8", "--h-m", "15000", "--quiet-status"] + (["--host"] if host else [])
     rc, lines, _ = run(dss, args, 200)
     check(rc == 0, "dss hil --body mars ran to the end")
     settings = [l for l in lines if l["type"] == "settings"]
-    check(settings and settings[0]["body"] == "mars" and settings[0]["height_m"] == -2600.0,
-          "the firmware holds body mars at -2600 m (SETTINGS read-back)")
+    check(settings and settings[0]["body"] == "mars" and settings[0]["height_m"] == 15000.0,
+          "the firmware holds body mars at 15 000 m (SETTINGS read-back)")
     fixes = [l for l in lines if l["type"] == "fix"]
     first_valid = next(i for i, f in enumerate(fixes) if f["valid"])
     check(first_valid <= 3, f"{first_valid} invalid fixes before the first inclinometer reading")
