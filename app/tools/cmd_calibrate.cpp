@@ -88,7 +88,7 @@ int run_calibrate(int argc, char** argv) {
   app.add_option("--log", log_path, "observation log (JSON Lines)")->required();
   // The calibration site is surveyed truth: all three coordinates, none defaulted.
   SiteOptions site_options(app, SiteHeight::kRequired, SiteNeed::kRequired);
-  add_every_body_option(app, body);
+  add_body_option(app, body, kBodiesWithModels);
   auto* fit_opt = app.add_option("--fit", fit_list, "comma-separated parameters to fit (default all)");
   app.add_option("--omit", omit_list, "comma-separated parameters to hold at the start")
       ->excludes(fit_opt);

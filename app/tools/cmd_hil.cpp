@@ -159,7 +159,7 @@ int run_hil(int argc, char** argv) {
   auto* random_site = app.add_flag("--random-site", o.random_site,
                                    "draw the site from --seed (latitude within +-53 deg)");
   for (const auto& name : {"--lat-deg", "--lon-deg", "--h-m", "--site"}) random_site->excludes(name);
-  add_every_body_option(app, o.body);
+  add_body_option(app, o.body, kBodiesWithModels);
   app.add_option("--heading-deg", o.heading_deg, "azimuth of the inclinometer x axis (default: random)");
   app.add_option("--beta-deg", o.beta_deg, "inclinometer tilt beta")->check(CLI::Range(-20.0, 20.0));
   app.add_option("--gamma-deg", o.gamma_deg, "inclinometer tilt gamma")->check(CLI::Range(-20.0, 20.0));

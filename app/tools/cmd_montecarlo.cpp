@@ -367,7 +367,7 @@ int run_montecarlo(int argc, char** argv) {
                  "(uniform sky with the real sky's counts per magnitude)")
       ->check(CLI::IsMember({"catalog", "synthetic"}));
   SiteOptions site_options(app, SiteHeight::kNone, SiteNeed::kDefaulted);
-  add_every_body_option(app, o.body);
+  add_body_option(app, o.body, kBodiesWithModels);
   app.add_option("--era-deg", o.era_deg, "Earth rotation angle (which sky is overhead)");
   app.add_option("--max-stars", o.max_stars, "brightest stars used per image")
       ->check(CLI::Range(3, kMaxStars));

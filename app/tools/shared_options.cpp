@@ -1,10 +1,8 @@
 #include "tools/shared_options.hpp"
 
-
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <span>
 #include <sstream>
 
 #include "host/observation_log.hpp"
@@ -101,7 +99,7 @@ bool parse_site_text(std::string_view text, SiteHeight height, Site& site, std::
 
 SiteOptions::SiteOptions(CLI::App& app, SiteHeight height, SiteNeed need)
     : height_(height), need_(need) {
-  lat_ = app.add_option("--lat-deg", site.lat_deg, "site geodetic latitude (WGS 84)")
+  lat_ = app.add_option("--lat-deg", site.lat_deg, "site geodetic latitude (WGS 84; planetocentric on Mars and the Moon)")
              ->check(CLI::Range(-kMaxAbsSiteLatDeg, kMaxAbsSiteLatDeg));
   lon_ = app.add_option("--lon-deg", site.lon_deg, "site east longitude")
              ->check(CLI::Range(-kMaxAbsSiteLonDeg, kMaxAbsSiteLonDeg));
@@ -129,6 +127,11 @@ bool SiteOptions::resolve(std::string& error) {
     return false;
   }
   return true;
+}
+
+bool SiteOptions::height_given() const {
+  if (h_ && h_->count() > 0) return true;
+  return text_opt_->count() > 0 && std::count(text_.begin(), text_.end(), ',') == 2;
 }
 
 CLI::Option* add_height_option(CLI::App& app, double& h_m) {
@@ -165,9 +168,8 @@ CLI::Option* add_seed_option(CLI::App& app, std::uint64_t& seed) {
       ->capture_default_str();
 }
 
-namespace {
-
-CLI::Option* add_body_option_of(CLI::App& app, std::string& body, std::span<const std::string_view> bodies) {
+CLI::Option* add_body_option(CLI::App& app, std::string& body,
+                             std::span<const std::string_view> bodies) {
   std::string known;
   for (const std::string_view b : bodies) known += (known.empty() ? "" : ", ") + std::string(b);
   body = std::string(bodies[0]);
@@ -182,14 +184,6 @@ CLI::Option* add_body_option_of(CLI::App& app, std::string& body, std::span<cons
   return app.add_option("--body", body, "the body the site is on (known: " + known + ")")
       ->check(is_known)
       ->capture_default_str();
-}
-
-}  // namespace
-
-CLI::Option* add_body_option(CLI::App& app, std::string& body) { return add_body_option_of(app, body, kKnownBodies); }
-
-CLI::Option* add_every_body_option(CLI::App& app, std::string& body) {
-  return add_body_option_of(app, body, kEveryBody);
 }
 
 void add_epoch_option(CLI::App& app, Epoch& epoch, const std::string& extra_names) {
