@@ -29,7 +29,8 @@ inline constexpr std::string_view kKnownBodies[] = {"earth"};
 inline constexpr std::string_view kBodiesWithModels[] = {"earth", "mars", "moon"};
 
 enum class SiteHeight : std::uint8_t { kNone, kOptional, kRequired };
-enum class SiteNeed : std::uint8_t { kDefaulted, kRequired };
+// kOptional: no site at all (given() false; the height alone may be given) or a whole one.
+enum class SiteNeed : std::uint8_t { kDefaulted, kRequired, kOptional };
 
 struct Site {
   double lat_deg = defaults::kSiteLatDeg;
@@ -50,6 +51,7 @@ class SiteOptions {
   bool resolve(std::string& error);
   // The height came from the command line (--height-m or a third --site field).
   bool height_given() const;
+  bool given() const;  // --site, --lat-deg or --lon-deg was given
   Site site;
 
  private:
@@ -85,7 +87,8 @@ void add_noise_options(CLI::App& app, Noise& noise);
 
 CLI::Option* add_seed_option(CLI::App& app, std::uint64_t& seed);
 
-// --body NAME: one of kKnownBodies; anything else is a usage error naming them.
+// --body NAME: one of `known` (the first is the default); anything else is a usage error naming
+// them. The help text is the same for every command (the known bodies differ by command).
 CLI::Option* add_body_option(CLI::App& app, std::string& body,
                              std::span<const std::string_view> known = kKnownBodies);
 

@@ -15,16 +15,26 @@ if(DSS_QEMU_SYSTEM_ARM AND EXISTS ${DSS_TEST_PYTHON} AND TARGET dss)
     COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py $<TARGET_FILE:dss> nominal)
   add_test(NAME hil.faults_in_qemu
     COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py $<TARGET_FILE:dss> faults)
-  add_test(NAME hil.nominal_host_build
-    COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py $<TARGET_FILE:dss> nominal --host)
   add_test(NAME hil.mars_in_qemu
     COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py $<TARGET_FILE:dss> mars)
-  add_test(NAME hil.mars_host_build
-    COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py $<TARGET_FILE:dss> mars --host)
-  set_tests_properties(hil.nominal_in_qemu hil.faults_in_qemu hil.nominal_host_build hil.mars_in_qemu
-    hil.mars_host_build PROPERTIES
+  set_tests_properties(hil.nominal_in_qemu hil.faults_in_qemu hil.mars_in_qemu PROPERTIES
     TIMEOUT 300 LABELS "firmware;hil" PASS_REGULAR_EXPRESSION "hil [a-z]+: passed"
     RUN_SERIAL TRUE)  # real-time links: a parallel test would starve QEMU
+endif()
+
+# The host build in lockstep with the emulators (docs/hil.md): a pure function of its seed, so
+# these need no RUN_SERIAL; the lockstep test loads every core on purpose.
+if(EXISTS ${DSS_TEST_PYTHON} AND TARGET dss AND TARGET dss-firmware-host)
+  add_test(NAME hil.nominal_host_build
+    COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py $<TARGET_FILE:dss> nominal --host)
+  add_test(NAME hil.mars_host_build
+    COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py $<TARGET_FILE:dss> mars --host)
+  set_tests_properties(hil.nominal_host_build hil.mars_host_build PROPERTIES
+    TIMEOUT 120 LABELS "firmware;hil" PASS_REGULAR_EXPRESSION "hil [a-z]+: passed")
+  add_test(NAME hil.lockstep_is_deterministic
+    COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lockstep_test.py $<TARGET_FILE:dss>)
+  set_tests_properties(hil.lockstep_is_deterministic PROPERTIES
+    TIMEOUT 120 LABELS "firmware;hil" PASS_REGULAR_EXPRESSION "lockstep: passed")
 endif()
 
 # The watchdog resets a hung firmware (the fault-hook test image, board option hang_at_s), which
@@ -37,7 +47,11 @@ if(DSS_QEMU_SYSTEM_ARM AND EXISTS ${DSS_TEST_PYTHON} AND TARGET dss)
   add_test(NAME hil.stack_guard_stops_and_the_watchdog_resets
     COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/watchdog_test.py $<TARGET_FILE:dss>
             ${DSS_FIRMWARE_FAULTS_ELF} stack)
+  add_test(NAME hil.failed_assert_safe_state_and_watchdog_reset
+    COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/watchdog_test.py $<TARGET_FILE:dss>
+            ${DSS_FIRMWARE_FAULTS_ELF} assert)
   set_tests_properties(hil.watchdog_resets_a_hung_firmware hil.stack_guard_stops_and_the_watchdog_resets
+    hil.failed_assert_safe_state_and_watchdog_reset
     PROPERTIES TIMEOUT 180 LABELS "firmware;hil" PASS_REGULAR_EXPRESSION "watchdog test \\([a-z]+\\): passed"
     RUN_SERIAL TRUE)
 endif()
