@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "astro/body.hpp"
 #include "calib/calibrate.hpp"
 #include "calib/campaign_from_log.hpp"
 #include "calib/campaign_json.hpp"
@@ -113,8 +114,9 @@ bool campaign_at(const std::string& log_text, const host::Config& cfg, const cal
                  calib::Campaign& campaign, calib::LogCampaignStats& stats, std::string& error) {
   std::istringstream log(log_text);
   stats = calib::LogCampaignStats{};
-  return calib::campaign_from_log(log, cfg, site, calib::LogCampaignOptions{}, campaign, stats,
-                                  error);
+  calib::LogCampaignOptions options;
+  options.body = cfg.body_id;  // docs/bodies.md: orientation, surface and air of the site's body
+  return calib::campaign_from_log(log, cfg, site, options, campaign, stats, error);
 }
 
 // Without a known site: the log reduced at a provisional site, a starting site from the median
@@ -158,7 +160,7 @@ int run_calibrate(int argc, char** argv) {
   // A calibration site is surveyed truth: all three coordinates, none defaulted. Without one the
   // site is fitted (its height from --h-m or the default).
   SiteOptions site_options(app, SiteHeight::kRequired, SiteNeed::kOptional);
-  add_body_option(app, body);
+  add_body_option(app, body, kBodiesWithModels);
   auto* fit_opt = app.add_option("--fit", fit_list, "comma-separated parameters to fit (default all)");
   app.add_option("--omit", omit_list, "comma-separated parameters to hold at the start")
       ->excludes(fit_opt);
@@ -235,6 +237,22 @@ int run_calibrate(int argc, char** argv) {
   std::ostringstream log_buffer;
   log_buffer << log.rdbuf();
   const std::string log_text = log_buffer.str();
+  // --body, else the configuration's "body"; a --body that contradicts the file is refused.
+  if (app.count("--body") > 0) {
+    astro::BodyId cli_body = astro::BodyId::kEarth;
+    astro::body_from_name(body, cli_body);
+    if (config.body_in_file && cli_body != config.body_id) {
+      std::fprintf(stderr, "dss calibrate: --body %s contradicts the configuration's \"body\": \"%s\"\n",
+                   body.c_str(), config.body.c_str());
+      return kExitUsage;
+    }
+    config.body_id = cli_body;
+    config.body = body;
+  }
+  if (config.body_id != astro::BodyId::kEarth && !site_options.given()) {
+    std::fprintf(stderr, "dss calibrate: off the Earth the site is not fitted: give the surveyed site (--site)\n");
+    return kExitUsage;
+  }
   const calib::CalibrationParams start =
       calib::CalibrationParams::from_inclinometer(config.incl, config.dt_s, config.dphi_rad);
   options.held_prior_sigma[calib::kDt] = dt_sigma_s;

@@ -15,7 +15,9 @@ if(DSS_QEMU_SYSTEM_ARM AND EXISTS ${DSS_TEST_PYTHON} AND TARGET dss)
     COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py $<TARGET_FILE:dss> nominal)
   add_test(NAME hil.faults_in_qemu
     COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py $<TARGET_FILE:dss> faults)
-  set_tests_properties(hil.nominal_in_qemu hil.faults_in_qemu PROPERTIES
+  add_test(NAME hil.mars_in_qemu
+    COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py $<TARGET_FILE:dss> mars)
+  set_tests_properties(hil.nominal_in_qemu hil.faults_in_qemu hil.mars_in_qemu PROPERTIES
     TIMEOUT 300 LABELS "firmware;hil" PASS_REGULAR_EXPRESSION "hil [a-z]+: passed"
     RUN_SERIAL TRUE)  # real-time links: a parallel test would starve QEMU
 endif()
@@ -25,7 +27,9 @@ endif()
 if(EXISTS ${DSS_TEST_PYTHON} AND TARGET dss AND TARGET dss-firmware-host)
   add_test(NAME hil.nominal_host_build
     COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py $<TARGET_FILE:dss> nominal --host)
-  set_tests_properties(hil.nominal_host_build PROPERTIES
+  add_test(NAME hil.mars_host_build
+    COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py $<TARGET_FILE:dss> mars --host)
+  set_tests_properties(hil.nominal_host_build hil.mars_host_build PROPERTIES
     TIMEOUT 120 LABELS "firmware;hil" PASS_REGULAR_EXPRESSION "hil [a-z]+: passed")
   add_test(NAME hil.lockstep_is_deterministic
     COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lockstep_test.py $<TARGET_FILE:dss>)
