@@ -153,8 +153,10 @@ constexpr void visit_fields(MountSettings& m, V& v) {
 }
 template <class V>
 constexpr void visit_fields(DeflectionSettings& d, V& v) {
-  v.f64(d.xi_arcsec, -120.0, 120.0);
-  v.f64(d.eta_arcsec, -120.0, 120.0);
+  // 1 deg: Mars's gravity field leans up to about 1100" from the ellipsoid normal on the
+  // Olympus Mons flank (docs/gravity.md); the Earth's stays within 120".
+  v.f64(d.xi_arcsec, -3600.0, 3600.0);
+  v.f64(d.eta_arcsec, -3600.0, 3600.0);
 }
 template <class V>
 constexpr void visit_fields(BatchSettings& b, V& v) {

@@ -16,7 +16,7 @@ import sys
 SHARED = ["--lat-deg", "--lon-deg", "--h-m", "--site", "--sigma-star-arcsec", "--sigma-incl-arcsec",
           "--seed", "--body", "--epoch"]
 NO_DEFAULT = {("calibrate", "--lat-deg"), ("calibrate", "--lon-deg"), ("calibrate", "--h-m")} | {
-    (cmd, "--site") for cmd in ("calibrate", "hil", "montecarlo", "record-frame", "simulate")}
+    (cmd, "--site") for cmd in ("calibrate", "deflection", "hil", "montecarlo", "record-frame", "simulate")}
 TOGETHER = [("--lat-deg", "--lon-deg", "--site"), ("--sigma-star-arcsec", "--sigma-incl-arcsec")]
 
 
