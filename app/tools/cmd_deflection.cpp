@@ -89,7 +89,7 @@ int run_grid(const std::string& body, const gravity::DeflectionModel& model, dou
       });
   ordered_json j;
   j["body"] = body;
-  j["model"] = model.description();
+  j["model"] = model.description() + (model.body().id == astro::BodyId::kMoon ? " (the grid without the tide)" : "");
   j["step_deg"] = step_deg;
   j["points"] = s.points;
   j["rms_deflection_arcsec"] = round_to(s.rms_deflection_arcsec, 1e-3);
