@@ -23,6 +23,7 @@ add_executable(dss
   deflection_upload.cpp
   cmd_demo.cpp
   cmd_hil.cpp
+  hil_lockstep.cpp
   cmd_input_fields.cpp
   cmd_montecarlo.cpp
   cmd_probe.cpp
