@@ -110,6 +110,14 @@ ordered_json result_to_json(const CalibrationResult& r) {
   }
   j["correlation"]["names"] = names;
   j["correlation"]["matrix"] = corr;
+  ordered_json cov = ordered_json::array();
+  for (Eigen::Index a = 0; a < r.covariance.rows(); ++a) {
+    ordered_json row = ordered_json::array();
+    for (Eigen::Index b = 0; b < r.covariance.cols(); ++b) row.push_back(r.covariance(a, b));
+    cov.push_back(row);
+  }
+  j["covariance"]["names"] = names;
+  j["covariance"]["matrix"] = cov;
   j["unobservable"] = r.unobservable;
   ordered_json coupled = ordered_json::array();
   for (const auto& [a, b] : r.coupled) coupled.push_back({a, b});

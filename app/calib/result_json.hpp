@@ -21,8 +21,9 @@ nlohmann::ordered_json site_to_json(const CalibrationResult& r);
 
 nlohmann::ordered_json metrics_to_json(const MetricsSummary& m);
 
-// The whole result: calibration, sigma, site (free-site fit only), metrics, svd, fit, correlation, unobservable,
-// coupled, warnings.
+// The whole result: calibration, sigma, site (free-site fit only), metrics, svd, fit,
+// correlation, covariance (the fitted columns of svd.names, parameter units, site in rad),
+// unobservable, coupled, warnings.
 nlohmann::ordered_json result_to_json(const CalibrationResult& r);
 
 }  // namespace dss::calib

@@ -60,3 +60,33 @@ TEST(ResultJson, ContractOfTheOutput) {
   EXPECT_NE(rep.find("(held)"), std::string::npos);
   EXPECT_NE(rep.find("correlation"), std::string::npos);
 }
+
+TEST(ResultJson, CovarianceAndTheFreeSite) {
+  std::mt19937_64 rng(22);
+  synth::CampaignSpec spec;
+  spec.truth = synth::typical_errors();
+  Campaign c = synth::make_campaign(spec, rng);
+  ASSERT_TRUE(estimate_site(c, CalibrationParams{}, c.site));
+  CalibrationOptions o;
+  o.fit_site = true;
+  CalibrationResult r;
+  std::string err;
+  ASSERT_TRUE(calibrate(c, CalibrationParams{}, o, r, err)) << err;
+  const auto j = result_to_json(r);
+  // The covariance over the fitted columns: 12 parameters and the site; its diagonal is sigma^2.
+  ASSERT_EQ(j["covariance"]["names"].size(), 14u);
+  EXPECT_EQ(j["covariance"]["names"][13], "site_lon");
+  ASSERT_EQ(j["covariance"]["matrix"].size(), 14u);
+  EXPECT_DOUBLE_EQ(j["covariance"]["matrix"][0][0].get<double>(), r.sigma[kRx1] * r.sigma[kRx1]);
+  EXPECT_EQ(j["covariance"]["matrix"][2][5], j["covariance"]["matrix"][5][2]);
+  ASSERT_TRUE(j.contains("site"));
+  std::vector<std::string> got;
+  for (const auto& [k, v] : j["site"].items()) got.push_back(k);
+  EXPECT_EQ(std::vector<std::string>(got.begin(), got.begin() + 4),
+            (std::vector<std::string>{"lat_deg", "lon_deg", "h_m", "cov_north_east_m2"}));
+  EXPECT_TRUE(j["metrics"]["after"]["sigma_T_m"].is_null());
+  EXPECT_TRUE(j["metrics"]["after"].contains("sigma_T_undefined"));
+  const std::string rep = format_report(r);
+  EXPECT_NE(rep.find("site (fitted, no truth)"), std::string::npos);
+  EXPECT_NE(rep.find("UNOBSERVABLE without a known site"), std::string::npos);
+}
