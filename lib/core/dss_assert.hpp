@@ -36,9 +36,11 @@ constexpr std::int32_t assert_value(T v) {
   } else {
     static_assert(std::is_integral_v<T>, "DSS_ASSERT latches an integer value");
     if constexpr (std::is_signed_v<T>) {
-      return v < INT32_MIN ? INT32_MIN : v > INT32_MAX ? INT32_MAX : static_cast<std::int32_t>(v);
+      const auto w = static_cast<std::int64_t>(v);  // widened: no comparison is always true
+      return w < INT32_MIN ? INT32_MIN : w > INT32_MAX ? INT32_MAX : static_cast<std::int32_t>(w);
     } else {
-      return v > static_cast<std::uint64_t>(INT32_MAX) ? INT32_MAX : static_cast<std::int32_t>(v);
+      const auto w = static_cast<std::uint64_t>(v);
+      return w > static_cast<std::uint64_t>(INT32_MAX) ? INT32_MAX : static_cast<std::int32_t>(w);
     }
   }
 }
