@@ -20,6 +20,7 @@
 #include "sim/orientation_plan.hpp"
 #include "sim/random.hpp"
 #include "sim/scene_simulator.hpp"
+#include "tools/deflection_source.hpp"
 #include "tools/output_file.hpp"
 #include "tools/progress_bar.hpp"
 #include "tools/shared_options.hpp"
@@ -99,8 +100,18 @@ int run_simulate(int argc, char** argv) {
   app.add_option("--plan", plan_name,
                  "orientation plan: random (heading uniform, tilts N(0, --tilt-sigma-deg)), "
                  "headings (--headings-deg at --tilt-deg), strapdown (4 headings x level + 10 deg "
-                 "about 4 axes), articulate (level within 0.02 deg, 6 headings)")
-      ->check(CLI::IsMember({"random", "headings", "strapdown", "articulate"}));
+                 "about 4 axes), articulate (level within 0.02 deg, 6 headings), spin (in situ: turn in place "
+                 "through --spin-headings on each slope of --spin-tilts-deg)")
+      ->check(CLI::IsMember({"random", "headings", "strapdown", "articulate", "spin"}));
+  std::vector<double> spin_tilts_deg{0.0, 5.0, 10.0};
+  int spin_headings = 6;
+  app.add_option("--spin-tilts-deg", spin_tilts_deg, "spin plan: the slopes turned on")
+      ->delimiter(',')
+      ->check(CLI::Range(0.0, 30.0))
+      ->capture_default_str();
+  app.add_option("--spin-headings", spin_headings, "spin plan: headings per slope")
+      ->check(CLI::Range(1, 360))
+      ->capture_default_str();
   app.add_option("--orientations", orientations, "random plan: number of orientations")
       ->check(CLI::Range(1, 100000));
   app.add_option("--tilt-sigma-deg", tilt_sigma_deg, "random plan: tilt per axis, 1 sigma")
@@ -178,10 +189,26 @@ int run_simulate(int argc, char** argv) {
     std::fprintf(stderr, "dss simulate: --headings-deg needs 1 to 10000 values\n");
     return 2;
   }
+  if (plan_name == "spin" && (spin_tilts_deg.empty() || spin_tilts_deg.size() > 100)) {
+    std::fprintf(stderr, "dss simulate: --spin-tilts-deg needs 1 to 100 values\n");
+    return 2;
+  }
 
   sim::SceneConfig scene;
-  scene.lat_rad = lat_deg * kRadPerDeg;
-  scene.lon_rad = lon_deg * kRadPerDeg;
+  // The plumb line the sensors see: the site's astronomic vertical under the configured
+  // deflection (fixed, or the body's gravity model at the site and start time).
+  double xi_rad = cfg.xi_arcsec * kRadPerArcsec, eta_rad = cfg.eta_arcsec * kRadPerArcsec;
+  if (cfg.deflection_from_model) {
+    const auto model = load_configured_deflection(cfg, error);
+    if (!model) {
+      std::fprintf(stderr, "dss simulate: %s\n", error.c_str());
+      return kExitRejected;
+    }
+    const host::DeflectionAtFix d = deflection_at_site(model)(lat_deg * kRadPerDeg, lon_deg * kRadPerDeg, h_m, t0);
+    xi_rad = d.xi_rad;
+    eta_rad = d.eta_rad;
+  }
+  astronomic_site(lat_deg * kRadPerDeg, lon_deg * kRadPerDeg, xi_rad, eta_rad, scene.lat_rad, scene.lon_rad);
   scene.h_m = h_m;
   scene.c_sa = cfg.c_sa;
   scene.calibration.incl = cfg.incl;
@@ -227,6 +254,9 @@ int run_simulate(int argc, char** argv) {
   for (double h : headings_deg) plan_options.headings_rad.push_back(h * kRadPerDeg);
   plan_options.tilt_rad = tilt_deg * kRadPerDeg;
   plan_options.jitter_rad = jitter_deg * kRadPerDeg;
+  plan_options.spin_tilts_rad.clear();
+  for (double t : spin_tilts_deg) plan_options.spin_tilts_rad.push_back(t * kRadPerDeg);
+  plan_options.spin_headings = spin_headings;
   plan_options.seed = seed;
   const std::vector<sim::PlannedOrientation> plan = sim::make_plan(plan_options);
 
