@@ -86,17 +86,6 @@ WorkEstimate montecarlo_work(const Options& o, int threads) {
   return {solves, "solves", solves * 0.3e-6 * o.max_stars / threads, 0.0};
 }
 
-// Writes a file only when the whole text is ready, so a failed run leaves nothing half-written.
-bool write_file(const std::filesystem::path& path, const std::string& text) {
-  OutputFile f(path.string());
-  if (!f.write(text) || !f.commit()) {
-    std::fprintf(stderr, "dss montecarlo: %s\n", f.error().c_str());
-    return false;
-  }
-  std::fprintf(stderr, "dss montecarlo: wrote %s\n", path.c_str());
-  return true;
-}
-
 std::string fmt(const char* format, auto... args) {
   char buf[512];
   std::snprintf(buf, sizeof buf, format, args...);
@@ -194,7 +183,7 @@ int run_sweep_figure(const Options& o, const sim::SkySource& sky, SweepConfig co
   const double secs = timer.seconds();
   if (count_fixes(results) == 0) return no_fixes(fig8 ? "fig8" : "fig7", o);
   const std::string name = fig8 ? "fig8.csv" : "fig7.csv";
-  if (!write_file(std::filesystem::path(o.out_dir) / name, sweep_csv(config, steps, results))) {
+  if (!write_montecarlo_table(std::filesystem::path(o.out_dir) / name, sweep_csv(config, steps, results))) {
     return 1;
   }
   std::fprintf(stderr,
@@ -254,8 +243,8 @@ int run_fig9(const Options& o, const sim::SkySource& sky, SweepConfig config) {
       r.tilt_rad * kDegPerRad, r.mean_stars, r.n_fixes, pp(0), pp(1), pe(0), pe(1),
       std::sqrt(r.pred_cov_m2.trace()), std::sqrt(r.emp_cov_m2.trace()));
   const std::filesystem::path dir(o.out_dir);
-  if (!write_file(dir / "fig9_points.csv", points) || !write_file(dir / "fig9_ellipse.csv", curves) ||
-      !write_file(dir / "fig9_summary.csv", summary)) {
+  if (!write_montecarlo_table(dir / "fig9_points.csv", points) || !write_montecarlo_table(dir / "fig9_ellipse.csv", curves) ||
+      !write_montecarlo_table(dir / "fig9_summary.csv", summary)) {
     return 1;
   }
   std::fprintf(stderr, "dss montecarlo: fig9: principal sigmas predicted %.1f / %.1f m, "
@@ -349,7 +338,7 @@ int run_fig10(const Options& o, const sim::SkySource& sky, SweepConfig config) {
   const double secs = timer.seconds();
   if (fixes == 0) return no_fixes("fig10", o);
   const std::filesystem::path dir(o.out_dir);
-  if (!write_file(dir / "fig10_map.csv", map) || !write_file(dir / "fig10_threshold.csv", thresholds)) {
+  if (!write_montecarlo_table(dir / "fig10_map.csv", map) || !write_montecarlo_table(dir / "fig10_threshold.csv", thresholds)) {
     return 1;
   }
   std::fputs(thresholds.c_str(), stdout);
@@ -511,7 +500,7 @@ int run_montecarlo(int argc, char** argv) {
       csv += fmt("%u,%.12f,%.12f,%.12f,%.3f\n", st.id, st.dir_i.x(), st.dir_i.y(), st.dir_i.z(),
                  st.v_mag);
     }
-    if (!write_file(o.write_sky, csv)) return 1;
+    if (!write_montecarlo_table(o.write_sky, csv)) return 1;
   }
   switch (o.figure) {
     case 7:

@@ -19,16 +19,6 @@ std::string fmt(const char* format, auto... args) {
   return buf;
 }
 
-bool write_file(const std::filesystem::path& path, const std::string& text) {
-  OutputFile f(path.string());
-  if (!f.write(text) || !f.commit()) {
-    std::fprintf(stderr, "dss montecarlo: %s\n", f.error().c_str());
-    return false;
-  }
-  std::fprintf(stderr, "dss montecarlo: wrote %s\n", path.c_str());
-  return true;
-}
-
 std::string frame_row(const hil::FaultFrame& f) {
   return fmt("%s,%.3f,%d,%d,%s,%d,%d,%.3f,%.3f,%.3f\n", hil::to_string(f.fault), f.elev_arcsec, f.n_stars,
              f.valid ? 1 : 0, fix::to_string(f.integrity), f.n_excluded, f.fault_excluded ? 1 : 0, f.err_m,
@@ -90,10 +80,20 @@ int run_integrity_figure(const hil::FaultMonteCarloOptions& o, const std::string
     return kExitRejected;
   }
   const std::filesystem::path dir(out_dir);
-  if (!write_file(dir / "integrity_rates.csv", rates_csv(r)) || !write_file(dir / "integrity_frames.csv", frames))
+  if (!write_montecarlo_table(dir / "integrity_rates.csv", rates_csv(r)) || !write_montecarlo_table(dir / "integrity_frames.csv", frames))
     return kExitRejected;
   print_table(o, r);
   return finish_stdout("dss montecarlo", kExitOk);
+}
+
+bool write_montecarlo_table(const std::filesystem::path& path, const std::string& text) {
+  OutputFile f(path.string());
+  if (!f.write(text) || !f.commit()) {
+    std::fprintf(stderr, "dss montecarlo: %s\n", f.error().c_str());
+    return false;
+  }
+  std::fprintf(stderr, "dss montecarlo: wrote %s\n", path.c_str());
+  return true;
 }
 
 }  // namespace dss::tools
