@@ -10,6 +10,11 @@ namespace {
 constexpr double kLightTimeAuS = kAuM / kSpeedOfLightMPerS;  // 499.004784 s
 constexpr double kLightTimeAuYears = kLightTimeAuS / kSecondsPerDay / kDaysPerJulianYear;
 constexpr double kMasToRad = kRadPerArcsec * 1e-3;
+
+bool observer_in_range(double lat_rad, double lon_rad, double h_m) {
+  return std::isfinite(lat_rad) && std::isfinite(lon_rad) && std::isfinite(h_m) &&
+         std::fabs(lat_rad) <= 0.5 * kPi + 1e-9 && std::fabs(h_m) <= 1e5;
+}
 }  // namespace
 
 StarPlace star_place_from_catalog_units(double ra_deg, double dec_deg, double pmra_mas_per_yr,
@@ -27,23 +32,22 @@ Status ApparentPlace::prepare(std::int64_t t_utc_us, const EarthOrientationParam
 Status ApparentPlace::prepare(const UtcTime& utc, const EarthOrientationParams& eop,
                               double approx_lat_rad, double approx_lon_rad, double h_m,
                               const ApparentPlaceOptions& options) {
-  if (!std::isfinite(approx_lat_rad) || !std::isfinite(approx_lon_rad) || !std::isfinite(h_m) ||
-      std::fabs(approx_lat_rad) > 0.5 * kPi + 1e-9 || std::fabs(h_m) > 1e5) {
-    return Status::kInvalidInput;
-  }
+  // Checked before any state changes, so a refused call leaves the previous epoch in place.
+  if (!observer_in_range(approx_lat_rad, approx_lon_rad, h_m)) return Status::kInvalidInput;
   const LeapSecondTable& table =
       options.leap_seconds != nullptr ? *options.leap_seconds : LeapSecondTable::builtin();
   const Body& b = astro::body(options.body);
-  if (b.pole != nullptr) {
-    const Status st = prepare_iau_body(b, utc, table);
-    if (st != Status::kOk) return st;
-    diurnal_ = options.diurnal_aberration;
-    lat_rad_ = approx_lat_rad;
-    lon_rad_ = approx_lon_rad;
-    h_m_ = h_m;
-    update_observer_terms();
-    return Status::kOk;
-  }
+  const Status st = b.pole != nullptr ? prepare_iau_body(b, utc, table)
+                                      : prepare_earth(utc, eop, options, table);
+  if (st != Status::kOk) return st;
+  diurnal_ = options.diurnal_aberration;
+  return set_observer(approx_lat_rad, approx_lon_rad, h_m);
+}
+
+// The Earth: IAU 2006/2000 orientation with the EOP, UT1 from dut1.
+Status ApparentPlace::prepare_earth(const UtcTime& utc, const EarthOrientationParams& eop,
+                                    const ApparentPlaceOptions& options,
+                                    const LeapSecondTable& table) {
   JulianDate tt, ut1;
   Status st = utc_to_tt(utc, tt, table);
   if (st != Status::kOk) return st;
@@ -52,17 +56,12 @@ Status ApparentPlace::prepare(const UtcTime& utc, const EarthOrientationParams& 
   EarthOrientation eo;
   st = eo.compute(tt, ut1, eop, options.nutation);
   if (st != Status::kOk) return st;
-  body_ = &b;
+  body_ = &kEarthBody;
   eo_ = eo;
   tt_ = tt;
   ut1_ = ut1;
   earth_ = earth_state(tt);  // TDB - TT (< 2 ms) moves the Earth by < 6 cm
   pm_years_ = tt.days_since_j2000() / kDaysPerJulianYear;
-  diurnal_ = options.diurnal_aberration;
-  lat_rad_ = approx_lat_rad;
-  lon_rad_ = approx_lon_rad;
-  h_m_ = h_m;
-  update_observer_terms();
   return Status::kOk;
 }
 
@@ -87,10 +86,7 @@ Status ApparentPlace::prepare_iau_body(const Body& b, const UtcTime& utc,
 }
 
 Status ApparentPlace::set_observer(double lat_rad, double lon_rad, double h_m) {
-  if (!std::isfinite(lat_rad) || !std::isfinite(lon_rad) || !std::isfinite(h_m) ||
-      std::fabs(lat_rad) > 0.5 * kPi + 1e-9 || std::fabs(h_m) > 1e5) {
-    return Status::kInvalidInput;
-  }
+  if (!observer_in_range(lat_rad, lon_rad, h_m)) return Status::kInvalidInput;
   lat_rad_ = lat_rad;
   lon_rad_ = lon_rad;
   h_m_ = h_m;

@@ -90,6 +90,8 @@ class ApparentPlace {
  private:
   void update_observer_terms();
   Status prepare_iau_body(const Body& b, const UtcTime& utc, const LeapSecondTable& table);
+  Status prepare_earth(const UtcTime& utc, const EarthOrientationParams& eop,
+                       const ApparentPlaceOptions& options, const LeapSecondTable& table);
 
   const Body* body_ = &kEarthBody;
   EarthOrientation eo_;

@@ -11,6 +11,7 @@ add_executable(dss_solve_tests
   test_solve_pipeline.cpp
   test_handwritten_log.cpp
   test_solve_catalog.cpp
+  catalog_candidates.cpp
   test_accuracy_defects.cpp
   test_solve_bodies.cpp)
 target_include_directories(dss_solve_tests PRIVATE ${PROJECT_SOURCE_DIR}/app)

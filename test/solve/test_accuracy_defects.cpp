@@ -13,6 +13,7 @@
 #include "catalog/catalog.hpp"
 #include "core/geodesy.hpp"
 #include "core/rotations.hpp"
+#include "catalog_candidates.hpp"
 #include "erfa_log_generator.hpp"
 #include "run_tool.hpp"
 
@@ -176,27 +177,6 @@ TEST(AccuracyDefects, UnitNormCovarianceMatchesItsScatter) {
   EXPECT_NEAR(ratio[0], 1.0, 0.06);
 }
 
-namespace {
-
-// Catalog stars within 14 deg of a direction (ICRS, deg).
-std::vector<test::CandidateStar> catalog_near(double ra_deg, double dec_deg) {
-  std::vector<test::CandidateStar> out;
-  const double ra0 = ra_deg * kRadPerDeg, dec0 = dec_deg * kRadPerDeg;
-  const Vec3 b(std::cos(ra0) * std::cos(dec0), std::sin(ra0) * std::cos(dec0), std::sin(dec0));
-  catalog::CatalogEntry e;
-  for (std::size_t i = 0; catalog::entry_at(i, e); ++i) {
-    const Vec3 u(std::cos(e.ra_rad) * std::cos(e.dec_rad), std::sin(e.ra_rad) * std::cos(e.dec_rad),
-                 std::sin(e.dec_rad));
-    if (u.dot(b) < std::cos(14.0 * kRadPerDeg)) continue;
-    constexpr double kMas = kRadPerArcsec * 1e-3;
-    out.push_back({e.id, e.ra_rad * kDegPerRad, e.dec_rad * kDegPerRad, e.pmra_rad_per_yr / kMas,
-                   e.pmdec_rad_per_yr / kMas, e.parallax_rad / kMas, e.v_mag});
-  }
-  return out;
-}
-
-}  // namespace
-
 TEST(AccuracyDefects, IdentificationAtTheApparentPlaceTiltedSixtyThreeDegreesInAir) {
   test::GeneratedSite site;
   site.lat_rad = 0.62;
@@ -219,7 +199,7 @@ TEST(AccuracyDefects, IdentificationAtTheApparentPlaceTiltedSixtyThreeDegreesInA
     const test::GeneratedFrame f{2023, 11, 2, 21, 40, 5.0 + k, 0.2 + 1.57 * k, beta, 0.0, 0};
     double ra, dec;
     test::boresight_radec_deg(site, f, ra, dec);
-    log += test::generate_log_line_from(site, f, catalog_near(ra, dec), opt) + "\n";
+    log += test::generate_log_line_from(site, f, test::catalog_stars_near(ra, dec), opt) + "\n";
     ++frames;
   }
   test::ScratchDir dir("dss_identify_apparent");

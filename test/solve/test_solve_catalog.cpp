@@ -7,6 +7,7 @@
 
 #include "catalog/catalog.hpp"
 #include "core/geodesy.hpp"
+#include "catalog_candidates.hpp"
 #include "erfa_log_generator.hpp"
 #include "run_tool.hpp"
 
@@ -26,22 +27,6 @@ test::GeneratedSite site() {
   return s;
 }
 
-// Catalog stars within 14 deg of the frame's boresight.
-std::vector<test::CandidateStar> candidates_near(double ra_deg, double dec_deg) {
-  std::vector<test::CandidateStar> out;
-  const double ra0 = ra_deg * kRadPerDeg, dec0 = dec_deg * kRadPerDeg;
-  const Vec3 b(std::cos(ra0) * std::cos(dec0), std::sin(ra0) * std::cos(dec0), std::sin(dec0));
-  catalog::CatalogEntry e;
-  for (std::size_t i = 0; catalog::entry_at(i, e); ++i) {
-    const Vec3 u(std::cos(e.ra_rad) * std::cos(e.dec_rad), std::sin(e.ra_rad) * std::cos(e.dec_rad),
-                 std::sin(e.dec_rad));
-    if (u.dot(b) < std::cos(14.0 * kRadPerDeg)) continue;
-    constexpr double kMas = kRadPerArcsec * 1e-3;
-    out.push_back({e.id, e.ra_rad * kDegPerRad, e.dec_rad * kDegPerRad, e.pmra_rad_per_yr / kMas,
-                   e.pmdec_rad_per_yr / kMas, e.parallax_rad / kMas, e.v_mag});
-  }
-  return out;
-}
 
 double error_m(const nlohmann::json& fix, const test::GeneratedSite& s) {
   return north_east_offset_m(kWgs84, s.lat_rad, s.lon_rad, fix["lat_deg"].get<double>() * kRadPerDeg,
@@ -56,7 +41,7 @@ std::string make_log(const test::CandidateOptions& opt, int frames) {
     test::GeneratedFrame f{2024, 9, 3, 6, 30, 5.0 + k, 0.7 + 1.3 * k, 0.04, -0.06, 0};
     double ra, dec;
     test::boresight_radec_deg(s, f, ra, dec);
-    log += test::generate_log_line_from(s, f, candidates_near(ra, dec), opt) + "\n";
+    log += test::generate_log_line_from(s, f, test::catalog_stars_near(ra, dec), opt) + "\n";
   }
   return log;
 }
