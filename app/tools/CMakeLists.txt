@@ -24,6 +24,7 @@ add_executable(dss
   cmd_demo.cpp
   cmd_hil.cpp
   hil_lockstep.cpp
+  qemu_clock.cpp
   cmd_input_fields.cpp
   cmd_montecarlo.cpp
   montecarlo_integrity.cpp

@@ -9,8 +9,10 @@
 // `--nmea FILE` enables the firmware's NMEA output (UART3 in QEMU, --nmea on the host build) and
 // saves its bytes (docs/nmea.md).
 // `--host` runs in lockstep (hil_lockstep.hpp): one simulated clock for the firmware and the
-// emulators, so the run is a pure function of its seed and options; `--real-time` keeps the wall
-// clock and TCP links (what QEMU always uses).
+// emulators, so the run is a pure function of its seed and options. QEMU runs with -icount and
+// the emulators on its virtual clock (qemu_clock.hpp); --qemu-record/--qemu-replay add QEMU's
+// record/replay. `--real-time` keeps the wall clock (QEMU without -icount, or the host build over
+// TCP links).
 #include <CLI/CLI.hpp>
 #include <fcntl.h>
 #include <signal.h>
@@ -45,6 +47,7 @@
 #include "tools/hil_lockstep.hpp"
 #include "tools/interrupt.hpp"
 #include "tools/live_output.hpp"
+#include "tools/qemu_clock.hpp"
 #include "tools/shared_options.hpp"
 #include "tools/subcommands.hpp"
 
@@ -54,9 +57,14 @@ namespace dss::tools {
 
 namespace {
 
+// QEMU creates its QMP socket before it runs the guest; a loaded host may take a while.
+constexpr int kQmpConnectTimeoutMs = 10'000;
+
 struct HilOptions {
   bool host = false, real_time = false;
   std::uint64_t step_us = 1000;
+  int icount_shift = 3;
+  std::string qemu_record, qemu_replay;
   std::string elf, firmware_host, raw_path, truth_path, storage, nmea_path, board;
   int frames = 60;
   double timeout_s = 0.0;
@@ -148,6 +156,8 @@ class CommandSender {
     if (flip_bit >= 0 && k > 2) wire[(k - 1) / 2] ^= static_cast<std::uint8_t>(1u << (flip_bit % 8));
     pending_.insert(pending_.end(), wire, wire + k);
   }
+  // Sequence number of the last frame queued.
+  std::uint16_t last_seq() const { return static_cast<std::uint16_t>(seq_ - 1); }
   void flush() {
     std::size_t off = 0;
     hal::write_pending(port_, pending_, off);
@@ -169,10 +179,19 @@ int run_hil(int argc, char** argv) {
   app.name("dss hil");
   HilOptions o;
   app.add_flag("--host", o.host, "run the host build (dss-firmware-host) instead of QEMU, in lockstep");
-  app.add_flag("--real-time", o.real_time, "--host: run on the wall clock over TCP links instead of in lockstep")
-      ->needs("--host");
+  app.add_flag("--real-time", o.real_time,
+               "the wall clock: QEMU without -icount, or --host over TCP links instead of in lockstep");
   app.add_option("--step-us", o.step_us, "--host lockstep: simulated time per firmware step")
       ->check(CLI::Range(100, 20000));
+  auto* shift = app.add_option("--icount-shift", o.icount_shift,
+                               "QEMU: 2^N ns of virtual time per guest instruction (-icount shift=N)")
+                    ->check(CLI::Range(0, 10));
+  auto* record = app.add_option("--qemu-record", o.qemu_record,
+                                "QEMU: record the run (-icount rr=record) into this file");
+  auto* replay = app.add_option("--qemu-replay", o.qemu_replay,
+                                "QEMU: replay a run recorded with --qemu-record (same options)");
+  record->excludes(replay);
+  for (auto* q : {shift, record, replay}) q->excludes("--host")->excludes("--real-time");
   app.add_option("--elf", o.elf, "firmware image (default: build/cortex-m7/bin/dss-firmware.elf)");
   app.add_option("--firmware-host", o.firmware_host, "host build (default: beside this dss)");
   app.add_option("--frames", o.frames, "stop after this many FIX frames")->check(CLI::Range(1, 1000000));
@@ -296,6 +315,19 @@ int run_hil(int argc, char** argv) {
     return 2;
   }
   const bool lockstep = o.host && !o.real_time;
+  // QEMU on its instruction count, the emulators on QEMU's virtual clock (docs/hil.md, "QEMU time").
+  const bool qemu_paced = !o.host && !o.real_time;
+  const bool qemu_rr = !o.qemu_record.empty() || !o.qemu_replay.empty();
+  if (qemu_rr && !o.storage.empty()) {
+    // The settings file is read through semihosting, which QEMU does not record: a replay must
+    // start from the same (fresh) file as its recording.
+    std::fprintf(stderr, "dss hil: --qemu-record/--qemu-replay use a fresh settings file; --storage is refused\n");
+    return 2;
+  }
+  if (!o.qemu_replay.empty() && ::access(o.qemu_replay.c_str(), R_OK) != 0) {
+    std::fprintf(stderr, "dss hil: --qemu-replay: cannot read %s\n", o.qemu_replay.c_str());
+    return 2;
+  }
   hal::posix::TcpServerPort link, tracker_port, incl_port, nmea_port;
   if (!lockstep && (link.listen(0) != hal::IoStatus::kOk || tracker_port.listen(0) != hal::IoStatus::kOk ||
                     incl_port.listen(0) != hal::IoStatus::kOk ||
@@ -329,16 +361,19 @@ int run_hil(int argc, char** argv) {
   tracker_run.hang_up = [&] { lockstep ? lock.hang_up(kLockTracker) : tracker_port.drop_client(); };
   incl_run.hang_up = [&] { lockstep ? lock.hang_up(kLockInclinometer) : incl_port.drop_client(); };
 
+  // A fresh settings file (unless --storage) and QEMU's QMP socket go in a temporary directory.
   std::string tmpdir;
-  if (o.storage.empty()) {
+  const bool own_storage = o.storage.empty();
+  if (own_storage || qemu_paced) {
     char tmpl[] = "/tmp/dss-hil-XXXXXX";
     if (!::mkdtemp(tmpl)) {
       std::fprintf(stderr, "dss hil: cannot create a temporary directory\n");
       return 1;
     }
     tmpdir = tmpl;
-    o.storage = tmpdir + "/settings.bin";
+    if (own_storage) o.storage = tmpdir + "/settings.bin";
   }
+  QemuIcount icount;
   const std::string bin = self_dir();
   std::vector<std::string> cmd;
   auto tcp = [](std::uint16_t p) { return "tcp:127.0.0.1:" + std::to_string(p); };
@@ -366,6 +401,14 @@ int run_hil(int argc, char** argv) {
            "-append", "storage=" + o.storage + " chunk_delay_us=" + std::to_string(o.chunk_delay_us) +
                      (o.board.empty() ? "" : " " + o.board)};
     if (want_nmea) cmd.insert(cmd.end(), {"-serial", tcp(nmea_port.port()) + ",nodelay=on,reconnect=1"});
+    if (qemu_paced) {
+      icount.shift = o.icount_shift;
+      icount.rr_mode = !o.qemu_record.empty() ? "record" : !o.qemu_replay.empty() ? "replay" : "";
+      icount.rr_file = !o.qemu_record.empty() ? o.qemu_record : o.qemu_replay;
+      icount.qmp_socket = tmpdir + "/qmp.sock";
+      const auto args = icount.qemu_args();
+      cmd.insert(cmd.end(), args.begin(), args.end());
+    }
   }
   std::signal(SIGPIPE, SIG_IGN);
   // Ctrl-C ends the run with its summary and plot (the firmware, in the same process group,
@@ -377,8 +420,18 @@ int run_hil(int argc, char** argv) {
     std::fprintf(stderr, "dss hil: cannot start %s\n", cmd[0].c_str());
     return 1;
   }
+  QemuClock qemu_clock;
+  if (qemu_paced) {
+    // QEMU starts paused: its clock and the emulators' start together when it is let run.
+    std::string why;
+    if (!qemu_clock.connect(icount.qmp_socket, icount.shift, kQmpConnectTimeoutMs, why) || !qemu_clock.start(why)) {
+      std::fprintf(stderr, "dss hil: %s\n", why.c_str());
+      stop_child(child);
+      return 1;
+    }
+  }
   std::fprintf(stderr, "dss hil: %s firmware, %s site lat %.6f lon %.6f deg, heading %.1f deg, %d stars, "
-               "sigma %.1f\"/%.1f\"\n", !o.host ? "QEMU" : lockstep ? "host (lockstep)" : "host (real time)", o.body.c_str(), o.lat_deg, o.lon_deg, o.heading_deg,
+               "sigma %.1f\"/%.1f\"\n", qemu_paced ? (icount.rr_mode.empty() ? "QEMU (icount)" : icount.rr_mode == "record" ? "QEMU (icount, recording)" : "QEMU (icount, replaying)") : !o.host ? "QEMU (real time)" : lockstep ? "host (lockstep)" : "host (real time)", o.body.c_str(), o.lat_deg, o.lon_deg, o.heading_deg,
                o.stars, o.sigma_star_arcsec, o.sigma_incl_arcsec);
 
   std::FILE* raw = o.raw_path.empty() ? nullptr : std::fopen(o.raw_path.c_str(), "wb");
@@ -404,16 +457,41 @@ int run_hil(int argc, char** argv) {
   // somewhere, e.g. in QEMU's chardev before the firmware ran) sends SET_TIME again.
   constexpr std::uint64_t kTimeSyncMaxRoundTripUs = 50'000;
   constexpr int kTimeSyncMaxTries = 10;
+  // QEMU's virtual clock runs at a fraction of the wall clock's rate (about 1/2 at shift 3 on an
+  // idle 2-core host, less under load): the wall-clock limit allows for a slow host.
+  constexpr double kQemuWallTimeoutFactor = 10.0;
   const hal::posix::PosixClock wall_clock;
-  // Lockstep: the simulated clock; every time below (fault schedule, timeouts, SET_TIME) is on it.
-  const auto clock_now_us = [&] { return lockstep ? lock.now_us() : wall_clock.now_us(); };
+  // Lockstep: the simulated clock; QEMU with -icount: its virtual clock, read once per pass of the
+  // loop. Every time below (fault schedule, timeouts, SET_TIME) is on that clock.
+  std::uint64_t qemu_now_us = 0;
+  const auto clock_now_us = [&] {
+    return lockstep ? lock.now_us() : qemu_paced ? qemu_now_us : wall_clock.now_us();
+  };
+  const auto refresh_clock = [&] {
+    if (qemu_paced) qemu_now_us = qemu_clock.now_us();
+  };
+  refresh_clock();
+  const std::uint64_t wall_start_us = wall_clock.now_us();
   bool firmware_heard = false, time_again = false;
+  // QEMU paced: the sensors start answering at kQemuSensorsStartUs of QEMU's clock, once the
+  // configuration is acknowledged. How long the configuration takes to get in depends on the
+  // host (the UARTs fill at its pace), so without a fixed start whether the first tracker frame
+  // meets the uploaded calibration, or an inclinometer sample, would too; the firmware's request
+  // cycles (300 and 500 ms deadlines) are in a known phase then.
+  constexpr std::uint64_t kQemuSensorsStartUs = 500'000;
+  bool configured = false, config_acked = !qemu_paced;
+  std::uint16_t config_last_seq = 0;
+  std::uint64_t config_sent_us = 0;
+  constexpr std::uint64_t kConfigAckWaitUs = 2'000'000;
   int time_tries = 0;
   std::uint64_t time_sent_us = 0;
   host::FrameStreamDecoder decoder(
       [&](const nlohmann::ordered_json& line) {
         nlohmann::ordered_json j = line;
         firmware_heard = true;
+        if (configured && (j["type"] == "ack" || j["type"] == "nak") && j.contains("command_seq") &&
+            j["command_seq"] == config_last_seq)
+          config_acked = true;
         if (j["type"] == "ack" && j["command"] == protocol::kCmdSetTime && time_sent_us != 0) {
           const std::uint64_t rtt_us = clock_now_us() - time_sent_us;
           time_again = rtt_us > kTimeSyncMaxRoundTripUs && time_tries < kTimeSyncMaxTries;
@@ -439,7 +517,7 @@ int run_hil(int argc, char** argv) {
   CommandSender commands(link_if);
   const std::uint64_t t_start = clock_now_us();
   const double timeout_s = o.timeout_s > 0 ? o.timeout_s : 30.0 + 1.5 * o.frames;
-  bool configured = false, corrupted = false;
+  bool corrupted = false;
   int asks = 0;
   std::uint64_t corrupt_sent_us = 0, last_ask_us = 0;
   std::mt19937_64 link_rng(o.seed * 3 + 3);
@@ -451,9 +529,12 @@ int run_hil(int argc, char** argv) {
       rc = 130;  // the shell's status for a run ended by SIGINT
       break;
     }
+    refresh_clock();
     const std::uint64_t now = clock_now_us();
     const double t_s = static_cast<double>(now - t_start) * 1e-6;
-    if (t_s > timeout_s) {
+    // QEMU's clock stands still while the host does not run it: give up on the wall clock too.
+    const double wall_s = static_cast<double>(wall_clock.now_us() - wall_start_us) * 1e-6;
+    if (t_s > timeout_s || (qemu_paced && wall_s > kQemuWallTimeoutFactor * timeout_s)) {
       out.error("timeout after " + std::to_string(static_cast<long>(t_s)) + " s with " +
                 std::to_string(summary.fixes()) + " of " + std::to_string(o.frames) + " fixes");
       rc = 1;
@@ -470,8 +551,11 @@ int run_hil(int argc, char** argv) {
                                 t_s < o.unplug_incl_at_s + o.unplug_s;
     const bool tracker_stalled = o.stall_tracker_at_s >= 0 && t_s >= o.stall_tracker_at_s &&
                                  t_s < o.stall_tracker_at_s + o.stall_s;
-    if (!tracker_stalled) tracker_run.step(now);  // stalled: requests wait, replies come late
-    if (incl_unplugged) {
+    const bool sensors_on = config_acked && (!qemu_paced || now >= kQemuSensorsStartUs);
+    if (!tracker_stalled && sensors_on) tracker_run.step(now);  // stalled: requests wait, replies come late
+    if (!sensors_on) {
+      // Not yet answering: the requests wait in the link.
+    } else if (incl_unplugged) {
       std::uint8_t sink[256];
       while (incl_if.read(sink).count > 0) {  // an unplugged unit hears nothing, says nothing
       }
@@ -523,7 +607,11 @@ int run_hil(int argc, char** argv) {
         commands.send(protocol::kCmdSetNmea, p, protocol::encode_group(nm, p, sizeof p));
       }
       settings_wanted = 1;
+      config_last_seq = commands.last_seq();
+      config_sent_us = now;
     }
+    // A configuration whose last reply was lost on the way: the sensors answer anyway.
+    if (configured && !config_acked && now - config_sent_us > kConfigAckWaitUs) config_acked = true;
     if (time_again) {
       time_again = false;
       ++time_tries;
@@ -566,7 +654,8 @@ int run_hil(int argc, char** argv) {
   if (nmea) std::fclose(nmea);
   out.finish(summary);
   if (!tmpdir.empty()) {
-    std::remove(o.storage.c_str());
+    if (own_storage) std::remove(o.storage.c_str());
+    if (!icount.qmp_socket.empty()) std::remove(icount.qmp_socket.c_str());
     ::rmdir(tmpdir.c_str());
   }
   std::fprintf(stderr,
