@@ -47,6 +47,7 @@
 #include "tools/hil_lockstep.hpp"
 #include "tools/interrupt.hpp"
 #include "tools/live_output.hpp"
+#include "tools/paced_port.hpp"
 #include "tools/qemu_clock.hpp"
 #include "tools/shared_options.hpp"
 #include "tools/subcommands.hpp"
@@ -343,9 +344,17 @@ int run_hil(int argc, char** argv) {
   using hal::posix::kLockInclinometer, hal::posix::kLockLink, hal::posix::kLockNmea, hal::posix::kLockTracker;
   hal::SerialPortAdapter<hal::posix::TcpServerPort> tracker_tcp(tracker_port), incl_tcp(incl_port), link_tcp(link),
       nmea_tcp(nmea_port);
-  hal::ISerialPort& tracker_if = lockstep ? lock.port(kLockTracker) : tracker_tcp;
-  hal::ISerialPort& incl_if = lockstep ? lock.port(kLockInclinometer) : incl_tcp;
-  hal::ISerialPort& link_if = lockstep ? lock.port(kLockLink) : link_tcp;
+  // Recording: every byte into QEMU goes alone, kRecordByteGapUs of its clock after the one before.
+  constexpr std::uint64_t kRecordByteGapUs = 400;
+  const bool paced_input = !o.qemu_record.empty();
+  PacedPort tracker_paced(tracker_tcp, kRecordByteGapUs), incl_paced(incl_tcp, kRecordByteGapUs),
+      link_paced(link_tcp, kRecordByteGapUs);
+  hal::ISerialPort& tracker_if = lockstep ? lock.port(kLockTracker)
+                                : paced_input ? static_cast<hal::ISerialPort&>(tracker_paced) : tracker_tcp;
+  hal::ISerialPort& incl_if = lockstep ? lock.port(kLockInclinometer)
+                             : paced_input ? static_cast<hal::ISerialPort&>(incl_paced) : incl_tcp;
+  hal::ISerialPort& link_if = lockstep ? lock.port(kLockLink)
+                             : paced_input ? static_cast<hal::ISerialPort&>(link_paced) : link_tcp;
   hal::ISerialPort& nmea_if = lockstep ? lock.port(kLockNmea) : nmea_tcp;
   emu::FaultConfig tf, inf;
   tf.drop_byte = o.tracker_drop;
@@ -358,8 +367,14 @@ int run_hil(int argc, char** argv) {
   enable_every_fault(inf, o.fault_rate, false);
   emu::Runner tracker_run(tracker_dev, tracker_if, tf);
   emu::Runner incl_run(tilt_dev, incl_if, inf);
-  tracker_run.hang_up = [&] { lockstep ? lock.hang_up(kLockTracker) : tracker_port.drop_client(); };
-  incl_run.hang_up = [&] { lockstep ? lock.hang_up(kLockInclinometer) : incl_port.drop_client(); };
+  tracker_run.hang_up = [&] {
+    tracker_paced.clear();
+    lockstep ? lock.hang_up(kLockTracker) : tracker_port.drop_client();
+  };
+  incl_run.hang_up = [&] {
+    incl_paced.clear();
+    lockstep ? lock.hang_up(kLockInclinometer) : incl_port.drop_client();
+  };
 
   // A fresh settings file (unless --storage) and QEMU's QMP socket go in a temporary directory.
   std::string tmpdir;
@@ -637,6 +652,11 @@ int run_hil(int argc, char** argv) {
       commands.send(protocol::kCmdGetSettings, nullptr, 0);
     }
     commands.flush();
+    if (paced_input) {
+      tracker_paced.pump(now);
+      incl_paced.pump(now);
+      link_paced.pump(now);
+    }
     if (!lockstep) {
       ::usleep(200);
     } else if (const auto step = lock.step(); step != hal::posix::LockstepStatus::kOk) {

@@ -17,9 +17,11 @@ constexpr int kReplyTimeoutMs = 10'000;
 }  // namespace
 
 std::vector<std::string> QemuIcount::qemu_args() const {
-  // sleep=off: the firmware never sleeps (it polls), and an idle guest must not advance its
-  // clock with the wall clock; align=off: no throttling to the wall clock either.
-  std::string icount = "shift=" + std::to_string(shift) + ",align=off,sleep=off";
+  // sleep=on (QEMU's default): the firmware never sleeps (it polls), so its clock follows the
+  // instruction count either way, and record mode delivers recorded serial input only where it
+  // accounts sleeping time (icount_account_warp_timer returns early with sleep=off: no input at
+  // all). align=off: no throttling to the wall clock.
+  std::string icount = "shift=" + std::to_string(shift) + ",align=off,sleep=on";
   if (!rr_mode.empty()) icount += ",rr=" + rr_mode + ",rrfile=" + rr_file;
   return {"-icount", icount, "-qmp", "unix:" + qmp_socket + ",server=on,wait=off", "-S"};
 }

@@ -17,9 +17,18 @@ if(DSS_QEMU_SYSTEM_ARM AND EXISTS ${DSS_TEST_PYTHON} AND TARGET dss)
     COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py $<TARGET_FILE:dss> faults)
   add_test(NAME hil.mars_in_qemu
     COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hil_test.py $<TARGET_FILE:dss> mars)
+  # QEMU on its instruction count, the emulators on its virtual clock (docs/hil.md): load
+  # changes no outcome, so these need no RUN_SERIAL.
   set_tests_properties(hil.nominal_in_qemu hil.faults_in_qemu hil.mars_in_qemu PROPERTIES
-    TIMEOUT 300 LABELS "firmware;hil" PASS_REGULAR_EXPRESSION "hil [a-z]+: passed"
-    RUN_SERIAL TRUE)  # real-time links: a parallel test would starve QEMU
+    TIMEOUT 300 LABELS "firmware;hil" PASS_REGULAR_EXPRESSION "hil [a-z]+: passed")
+  # That property itself: a run beside a spinning process per core gives the same validity, star
+  # count and flags per fix; and a run recorded with --qemu-record replays byte for byte.
+  add_test(NAME hil.qemu_outcome_ignores_load
+    COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/qemu_clock_test.py $<TARGET_FILE:dss> load)
+  add_test(NAME hil.qemu_record_replays_exactly
+    COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/qemu_clock_test.py $<TARGET_FILE:dss> replay)
+  set_tests_properties(hil.qemu_outcome_ignores_load hil.qemu_record_replays_exactly PROPERTIES
+    TIMEOUT 120 LABELS "firmware;hil" PASS_REGULAR_EXPRESSION "qemu clock \\([a-z]+\\): passed")
 endif()
 
 # The host build in lockstep with the emulators (docs/hil.md): a pure function of its seed, so
@@ -52,6 +61,5 @@ if(DSS_QEMU_SYSTEM_ARM AND EXISTS ${DSS_TEST_PYTHON} AND TARGET dss)
             ${DSS_FIRMWARE_FAULTS_ELF} assert)
   set_tests_properties(hil.watchdog_resets_a_hung_firmware hil.stack_guard_stops_and_the_watchdog_resets
     hil.failed_assert_safe_state_and_watchdog_reset
-    PROPERTIES TIMEOUT 180 LABELS "firmware;hil" PASS_REGULAR_EXPRESSION "watchdog test \\([a-z]+\\): passed"
-    RUN_SERIAL TRUE)
+    PROPERTIES TIMEOUT 180 LABELS "firmware;hil" PASS_REGULAR_EXPRESSION "watchdog test \\([a-z]+\\): passed")
 endif()

@@ -1,6 +1,6 @@
 # The firmware's NMEA 0183 output decoded by a real gpsd (gpsfake, its own instance on a free
 # port): QEMU firmware (needs the cortex-m7 image) and the host build. Labelled "firmware" so the
-# sanitizer pass skips them; the QEMU run is serial like the other real-time HIL runs.
+# sanitizer pass skips them; QEMU runs on its instruction count (docs/hil.md): no RUN_SERIAL.
 find_program(DSS_QEMU_SYSTEM_ARM qemu-system-arm)
 find_program(DSS_GPSFAKE gpsfake)
 set(DSS_TEST_PYTHON /usr/bin/python3)
@@ -9,7 +9,7 @@ if(DSS_GPSFAKE AND EXISTS ${DSS_TEST_PYTHON} AND TARGET dss)
     add_test(NAME nmea.gpsd_decodes_qemu_firmware
       COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/gpsd_test.py $<TARGET_FILE:dss>)
     set_tests_properties(nmea.gpsd_decodes_qemu_firmware PROPERTIES TIMEOUT 400
-      LABELS "firmware;hil;nmea" PASS_REGULAR_EXPRESSION "nmea qemu: passed" RUN_SERIAL TRUE)
+      LABELS "firmware;hil;nmea" PASS_REGULAR_EXPRESSION "nmea qemu: passed")
   endif()
   add_test(NAME nmea.gpsd_decodes_host_build
     COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/gpsd_test.py $<TARGET_FILE:dss> --host)
