@@ -171,6 +171,13 @@ class CommandSender {
   std::vector<std::uint8_t> pending_;
 };
 
+// How the firmware runs, for the first line of the run.
+std::string firmware_label(const HilOptions& o, const QemuIcount& icount) {
+  if (o.host) return o.real_time ? "host (real time)" : "host (lockstep)";
+  if (o.real_time) return "QEMU (real time)";
+  return icount.rr_mode.empty() ? "QEMU (icount)" : "QEMU (icount, " + icount.rr_mode + ")";
+}
+
 }  // namespace
 
 int run_hil(int argc, char** argv) {
@@ -446,7 +453,7 @@ int run_hil(int argc, char** argv) {
     }
   }
   std::fprintf(stderr, "dss hil: %s firmware, %s site lat %.6f lon %.6f deg, heading %.1f deg, %d stars, "
-               "sigma %.1f\"/%.1f\"\n", qemu_paced ? (icount.rr_mode.empty() ? "QEMU (icount)" : icount.rr_mode == "record" ? "QEMU (icount, recording)" : "QEMU (icount, replaying)") : !o.host ? "QEMU (real time)" : lockstep ? "host (lockstep)" : "host (real time)", o.body.c_str(), o.lat_deg, o.lon_deg, o.heading_deg,
+               "sigma %.1f\"/%.1f\"\n", firmware_label(o, icount).c_str(), o.body.c_str(), o.lat_deg, o.lon_deg, o.heading_deg,
                o.stars, o.sigma_star_arcsec, o.sigma_incl_arcsec);
 
   std::FILE* raw = o.raw_path.empty() ? nullptr : std::fopen(o.raw_path.c_str(), "wb");
