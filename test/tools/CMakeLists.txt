@@ -1,6 +1,6 @@
 # What dss hil and dss decode show: the table renderer (unit tests), the terminal and pipe
 # behaviour of the tools, and the plot script.
-add_executable(dss_tools_tests test_fix_table.cpp test_shared_options.cpp)
+add_executable(dss_tools_tests test_fix_table.cpp test_shared_options.cpp test_paced_port.cpp)
 target_link_libraries(dss_tools_tests PRIVATE dss_tools_live dss_tools_options GTest::gtest_main dss_warnings)
 gtest_discover_tests(dss_tools_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
