@@ -60,6 +60,8 @@ namespace {
 
 // QEMU creates its QMP socket before it runs the guest; a loaded host may take a while.
 constexpr int kQmpConnectTimeoutMs = 10'000;
+// -icount shift of --qemu-record/--qemu-replay: 2 ns per instruction.
+constexpr int kRecordIcountShift = 1;
 
 struct HilOptions {
   bool host = false, real_time = false;
@@ -192,7 +194,8 @@ int run_hil(int argc, char** argv) {
   app.add_option("--step-us", o.step_us, "--host lockstep: simulated time per firmware step")
       ->check(CLI::Range(100, 20000));
   auto* shift = app.add_option("--icount-shift", o.icount_shift,
-                               "QEMU: 2^N ns of virtual time per guest instruction (-icount shift=N)")
+                               "QEMU: 2^N ns of virtual time per guest instruction (-icount shift=N; "
+                               "default 3, with --qemu-record/--qemu-replay 1)")
                     ->check(CLI::Range(0, 10));
   auto* record = app.add_option("--qemu-record", o.qemu_record,
                                 "QEMU: record the run (-icount rr=record) into this file");
@@ -326,6 +329,9 @@ int run_hil(int argc, char** argv) {
   // QEMU on its instruction count, the emulators on QEMU's virtual clock (docs/hil.md, "QEMU time").
   const bool qemu_paced = !o.host && !o.real_time;
   const bool qemu_rr = !o.qemu_record.empty() || !o.qemu_replay.empty();
+  // Recorded serial input is lost less at a slower virtual clock (docs/faults.md, "Lockstep
+  // time"); a replay must use the recording's shift, so both default to the same.
+  if (qemu_rr && app.count("--icount-shift") == 0) o.icount_shift = kRecordIcountShift;
   if (qemu_rr && !o.storage.empty()) {
     // The settings file is read through semihosting, which QEMU does not record: a replay must
     // start from the same (fresh) file as its recording.
@@ -351,11 +357,13 @@ int run_hil(int argc, char** argv) {
   using hal::posix::kLockInclinometer, hal::posix::kLockLink, hal::posix::kLockNmea, hal::posix::kLockTracker;
   hal::SerialPortAdapter<hal::posix::TcpServerPort> tracker_tcp(tracker_port), incl_tcp(incl_port), link_tcp(link),
       nmea_tcp(nmea_port);
-  // Recording: every byte into QEMU goes alone, kRecordByteGapUs of its clock after the one before.
-  constexpr std::uint64_t kRecordByteGapUs = 400;
+  // Recording: every byte into QEMU goes alone, record_gap_us of its clock after the one before:
+  // 50 << shift µs (100 µs at the recording's shift 1, 400 µs at shift 3), the spacings measured
+  // to keep most bytes (docs/faults.md, "Lockstep time").
+  const std::uint64_t record_gap_us = 50ull << o.icount_shift;
   const bool paced_input = !o.qemu_record.empty();
-  PacedPort tracker_paced(tracker_tcp, kRecordByteGapUs), incl_paced(incl_tcp, kRecordByteGapUs),
-      link_paced(link_tcp, kRecordByteGapUs);
+  PacedPort tracker_paced(tracker_tcp, record_gap_us), incl_paced(incl_tcp, record_gap_us),
+      link_paced(link_tcp, record_gap_us);
   hal::ISerialPort& tracker_if = lockstep ? lock.port(kLockTracker)
                                 : paced_input ? static_cast<hal::ISerialPort&>(tracker_paced) : tracker_tcp;
   hal::ISerialPort& incl_if = lockstep ? lock.port(kLockInclinometer)
