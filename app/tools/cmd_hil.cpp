@@ -338,6 +338,10 @@ int run_hil(int argc, char** argv) {
     std::fprintf(stderr, "dss hil: --qemu-record/--qemu-replay use a fresh settings file; --storage is refused\n");
     return 2;
   }
+  if ((o.qemu_record + o.qemu_replay).find(',') != std::string::npos) {
+    std::fprintf(stderr, "dss hil: --qemu-record/--qemu-replay: a file name with a comma cannot go into -icount\n");
+    return 2;
+  }
   if (!o.qemu_replay.empty() && ::access(o.qemu_replay.c_str(), R_OK) != 0) {
     std::fprintf(stderr, "dss hil: --qemu-replay: cannot read %s\n", o.qemu_replay.c_str());
     return 2;
