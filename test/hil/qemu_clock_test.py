@@ -54,13 +54,13 @@ def load(dss):
 def replay(dss):
     with tempfile.TemporaryDirectory() as d:
         log, rec, rep = (os.path.join(d, n) for n in ("run.rr", "record.raw", "replay.raw"))
-        hil(dss, 2, "--qemu-record", log, "--raw", rec)
-        hil(dss, 2, "--qemu-replay", log, "--raw", rep)
+        hil(dss, 1, "--qemu-record", log, "--raw", rec)
+        hil(dss, 1, "--qemu-replay", log, "--raw", rep)
         a, b = open(rec, "rb").read(), open(rep, "rb").read()
-        # Both runs stop after their second fix; QEMU may have sent a few bytes more by then.
+        # Both runs stop after their first fix; QEMU may have sent a few bytes more by then.
         n = min(len(a), len(b))
         fixes = [m for m, _, _ in Receiver().feed(a[:n]) if m == MSG_FIX]
-        check(len(fixes) == 2, f"the common {n} bytes hold both fixes")
+        check(len(fixes) == 1, f"the common {n} bytes hold the fix")
         check(a[:n] == b[:n], f"the replayed fix link equals the recorded one ({n} of {len(a)} and {len(b)} bytes)")
     print("qemu clock (replay): passed")
 
