@@ -71,7 +71,7 @@ double star_variance(const Vec3& s_s, const Vec3& g_s, const NoiseSigmas& ns) {
 
 struct FrameCost {
   CalFrame frame;
-  Mat3 c_sa;
+  CalSetup setup;
   double t_cal_c;
   Eigen::MatrixXd linv;  // R_k^-1/2 as the inverse Cholesky factor (lower triangular)
   Eigen::MatrixXd l;     // the Cholesky factor itself
@@ -81,7 +81,7 @@ struct FrameCost {
   bool operator()(const T* p, const T* site, T* out) const {
     const std::size_t n = frame.stars.size();
     std::vector<T> e(n);
-    frame_residuals_t(frame, site, c_sa, t_cal_c, p, e.data());
+    frame_residuals_t(frame, site, setup, t_cal_c, p, e.data());
     for (std::size_t j = 0; j < n; ++j) {
       T acc = T(0.0);
       for (std::size_t i = 0; i <= j; ++i) {
@@ -235,7 +235,7 @@ FitProblem build_problem(const Campaign& c, const std::vector<PreparedFrame>& fr
     auto fc = std::make_unique<FrameCost>();
     fc->frame = subset(c.frames[pf.source], inlier[pf.source]);
     if (fc->frame.stars.empty()) continue;
-    fc->c_sa = c.setup.c_sa;
+    fc->setup = c.setup;
     fc->t_cal_c = st.t_cal_c;
     const Eigen::MatrixXd cov = frame_covariance(fc->frame, pf.g_s, ns);
     const Eigen::LLT<Eigen::MatrixXd> llt(cov);
@@ -286,7 +286,7 @@ GateOutcome gate_outliers(const Campaign& c, const std::vector<PreparedFrame>& f
   for (const PreparedFrame& pf : frames) {
     const CalFrame& f = c.frames[pf.source];
     std::vector<double> e(f.stars.size());
-    frame_residuals_t(f, st.site, c.setup.c_sa, st.t_cal_c, st.x.data(), e.data());
+    frame_residuals_t(f, st.site, c.setup, st.t_cal_c, st.x.data(), e.data());
     for (std::size_t i = 0; i < e.size(); ++i) {
       z.push_back(e[i] / std::sqrt(star_variance(f.stars[i].s_s, pf.g_s, ns)));
       where.emplace_back(pf.source, i);
@@ -638,7 +638,7 @@ bool frame_fix(const CalFrame& f, const std::vector<bool>& keep, const CalSetup&
   std::vector<std::pair<Vec3, Vec3>> used;  // (s_F(t + dt), s~_S)
   for (std::size_t i = 0; i < f.stars.size(); ++i) {
     if (!keep.empty() && !keep[i]) continue;
-    const Vec3T<double> a = advance_about_cip_t(f.stars[i].s_f, f.cip_f, params.x[kDt]);
+    const Vec3T<double> a = advance_about_cip_t(f.stars[i].s_f, f.cip_f, setup.rotation_rate_rad_per_s, params.x[kDt]);
     const Vec3 s_f(a.v[0], a.v[1], a.v[2]);
     used.emplace_back(s_f, f.stars[i].s_s);
     const double se = s_f.dot(g_f_site);
@@ -696,7 +696,7 @@ std::vector<double> campaign_residuals(const Campaign& c, const CalibrationParam
   std::vector<double> all;
   for (const CalFrame& f : c.frames) {
     std::vector<double> e(f.stars.size());
-    frame_residuals_t(f, c.site, c.setup.c_sa, params.t_cal_c, params.x.data(), e.data());
+    frame_residuals_t(f, c.site, c.setup, params.t_cal_c, params.x.data(), e.data());
     all.insert(all.end(), e.begin(), e.end());
   }
   return all;

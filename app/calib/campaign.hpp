@@ -14,7 +14,8 @@
 
 namespace dss::calib {
 
-// Sidereal day of eq. 54 (docs/conventions.md) and the Earth's rotation rate about the CIP.
+// Sidereal day of eq. 54 (docs/conventions.md) and the Earth's rotation rate about the CIP (the
+// default of a campaign built by hand; a log's campaign takes its body's rate).
 inline constexpr double kSiderealDayS = 86164.0905;
 inline constexpr double kEarthRateRadPerS = kTwoPi / kSiderealDayS;
 
@@ -42,6 +43,8 @@ struct CalSetup {
   Mat3 c_sa = Mat3::Identity();  // F_A -> F_S
   NoiseModel noise;              // per-axis star and inclinometer noise (1 sigma)
   Ellipsoid ellipsoid = kWgs84;
+  // The body's rotation about its pole (rad/s): the timing model turns the sky by it over dt.
+  double rotation_rate_rad_per_s = kEarthRateRadPerS;
 };
 
 struct Campaign {

@@ -58,6 +58,7 @@ bool campaign_from_log(std::istream& log, const host::Config& cfg, const CalSite
   c.setup.c_sa = cfg.c_sa;
   c.setup.noise = cfg.noise;
   c.setup.ellipsoid = body.surface;
+  c.setup.rotation_rate_rad_per_s = body.rotation_rate_rad_per_s;
   astro::Atmosphere air = cfg.atmosphere;
   if (body.atmosphere == astro::AtmosphereKind::kCarbonDioxide) air.model = astro::RefractionModel::kMarsCo2;
   const astro::Refraction refraction(air);

@@ -16,6 +16,7 @@ ordered_json campaign_to_json(const Campaign& c, const CalibrationParams& start,
   j["noise"] = {{"sigma_star_rad", c.setup.noise.sigma_star_rad},
                 {"sigma_incl_rad", c.setup.noise.sigma_incl_rad}};
   j["earth_rate_rad_per_s"] = kEarthRateRadPerS;
+  j["rotation_rate_rad_per_s"] = c.setup.rotation_rate_rad_per_s;  // the body's, which the fit uses
   j["names"] = kParamNames;
   j["start"] = start.x;
   j["t_cal_c"] = start.t_cal_c;

@@ -52,7 +52,9 @@ void metrics_line(std::string& s, const char* label, const MetricsSummary& m) {
 
 void site_lines(std::string& s, const CalibrationResult& r) {
   const Eigen::Matrix2d& c = r.site_cov_ne_m2;
-  add(s, "\nsite (fitted, no truth): lat %.7f deg  lon %.7f deg  1 sigma north %.1f m  east %.1f m"
+  // The astronomic vertical (ellipsoid-normal latitude, before the deflection is taken off); the
+  // JSON's "site" gives it in the body's own convention.
+  add(s, "\nsite (fitted, no truth): astronomic lat %.7f deg  lon %.7f deg  1 sigma north %.1f m  east %.1f m"
          "  (correlation %+.2f)\n",
       r.site.lat_rad * kDegPerRad, r.site.lon_rad * kDegPerRad, std::sqrt(c(0, 0)),
       std::sqrt(c(1, 1)), c(0, 1) / std::sqrt(c(0, 0) * c(1, 1)));

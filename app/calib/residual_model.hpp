@@ -5,7 +5,8 @@
 // The inclinometer chain follows docs/conventions.md step by step (eq. 56 -> 7 -> 53 -> 6) exactly as
 // dss::gravity_a_from_reading does for doubles; the tests hold the two equal to 1e-15, and every
 // double-only path (fixes, metrics) calls the core itself. s_F(t + dt) turns s_F(t) about the
-// CIP by the Earth's rotation over dt (eq. 54, turned about the CIP rather than ITRS z).
+// CIP by the body's rotation over dt (eq. 54, turned about the CIP rather than ITRS z; on Mars
+// and the Moon the pole of their IAU model at the body's dW/dt, docs/bodies.md).
 #include <ceres/rotation.h>
 
 #include <cmath>
@@ -59,8 +60,9 @@ Vec3T<T> gravity_a_t(const InclinometerReading& r, double t_cal_c, const T* p) {
 // s_F(t + dt) from s_F(t): the planet turns east about the CIP, so in F_F a fixed star turns by
 // -omega dt about the CIP axis (for the axis z this is R3(omega dt) s, the form of eq. 54).
 template <typename T>
-Vec3T<T> advance_about_cip_t(const Vec3& s_f, const Vec3& cip_f, const T& dt_s) {
-  const T angle = -kEarthRateRadPerS * dt_s;
+Vec3T<T> advance_about_cip_t(const Vec3& s_f, const Vec3& cip_f, double omega_rad_per_s,
+                             const T& dt_s) {
+  const T angle = -omega_rad_per_s * dt_s;
   const T aa[3] = {angle * cip_f.x(), angle * cip_f.y(), angle * cip_f.z()};
   const T pt[3] = {T(s_f.x()), T(s_f.y()), T(s_f.z())};
   Vec3T<T> out;
@@ -84,17 +86,18 @@ Vec3T<T> gravity_f_t(const L& lat_site_rad, const L& lon_rad, const T& dphi_rad)
 // with R^T the turn by +omega dt, so each star costs two dot products.
 // lat_lon_rad = {site latitude, site longitude}.
 template <typename T, typename L>
-void frame_residuals_t(const CalFrame& f, const L* lat_lon_rad, const Mat3& c_sa, double t_cal_c,
-                       const T* p, T* e) {
+void frame_residuals_t(const CalFrame& f, const L* lat_lon_rad, const CalSetup& setup,
+                       double t_cal_c, const T* p, T* e) {
   using std::cos;
   using std::sin;
+  const Mat3& c_sa = setup.c_sa;
   const Vec3T<T> g_a = gravity_a_t(f.incl, t_cal_c, p);
   T g_s[3];
   for (int r = 0; r < 3; ++r) {
     g_s[r] = c_sa(r, 0) * g_a.v[0] + c_sa(r, 1) * g_a.v[1] + c_sa(r, 2) * g_a.v[2];
   }
   const Vec3T<T> g_f = gravity_f_t(lat_lon_rad[0], lat_lon_rad[1], p[kDphi]);
-  const T a = kEarthRateRadPerS * p[kDt];  // R^T: +omega dt about the CIP (Rodrigues)
+  const T a = setup.rotation_rate_rad_per_s * p[kDt];  // R^T: +omega dt about the CIP (Rodrigues)
   const T ca = cos(a), sa = sin(a);
   const Vec3& k = f.cip_f;
   const T kg = k.x() * g_f.v[0] + k.y() * g_f.v[1] + k.z() * g_f.v[2];
@@ -112,10 +115,10 @@ void frame_residuals_t(const CalFrame& f, const L* lat_lon_rad, const Mat3& c_sa
 
 // The same at a known site.
 template <typename T>
-void frame_residuals_t(const CalFrame& f, const CalSite& site, const Mat3& c_sa, double t_cal_c,
-                       const T* p, T* e) {
+void frame_residuals_t(const CalFrame& f, const CalSite& site, const CalSetup& setup,
+                       double t_cal_c, const T* p, T* e) {
   const double lat_lon_rad[2] = {site.lat_rad, site.lon_rad};
-  frame_residuals_t(f, lat_lon_rad, c_sa, t_cal_c, p, e);
+  frame_residuals_t(f, lat_lon_rad, setup, t_cal_c, p, e);
 }
 
 }  // namespace dss::calib

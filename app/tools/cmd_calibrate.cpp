@@ -22,6 +22,7 @@
 #include "calib/report.hpp"
 #include "calib/result_json.hpp"
 #include "host/config.hpp"
+#include "tools/body_options.hpp"
 #include "tools/output_file.hpp"
 #include "tools/shared_options.hpp"
 #include "tools/subcommands.hpp"
@@ -101,11 +102,39 @@ void print_log_stats(const calib::LogCampaignStats& stats, const host::Config& c
   }
 }
 
-calib::CalSite geodetic_site(const calib::CalSite& astronomic, const host::Config& cfg) {
-  calib::CalSite g = astronomic;
-  g.lat_rad = astronomic.lat_rad - cfg.xi_arcsec * kRadPerArcsec;
-  g.lon_rad = astronomic.lon_rad - cfg.eta_arcsec * kRadPerArcsec / std::cos(g.lat_rad);
-  return g;
+// The fitted (astronomic, ellipsoid-normal) site in the convention the tools read and write
+// (docs/bodies.md): the configured deflection xi, eta taken off gives the geodetic
+// (planetographic) latitude; on a body whose fixes report planetocentric latitudes it is then
+// converted to the observer's planetocentric latitude at h_m, as `--site` takes it.
+struct SurfaceSite {
+  calib::CalSite site;          // lat: geodetic on the Earth, planetocentric on Mars and the Moon
+  double lat_normal_rad = 0.0;  // geodetic / planetographic (the ellipsoid normal)
+};
+
+SurfaceSite surface_site(const calib::CalSite& astronomic, const host::Config& cfg) {
+  SurfaceSite out;
+  out.site = astronomic;
+  out.lat_normal_rad = astronomic.lat_rad - cfg.xi_arcsec * kRadPerArcsec;
+  out.site.lon_rad =
+      astronomic.lon_rad - cfg.eta_arcsec * kRadPerArcsec / std::cos(out.lat_normal_rad);
+  const astro::Body& body = astro::body(cfg.body_id);
+  out.site.lat_rad = body.planetocentric_latitude
+                         ? astro::planetocentric_from_planetographic_rad(body.surface, out.lat_normal_rad,
+                                                                         astronomic.h_m)
+                         : out.lat_normal_rad;
+  return out;
+}
+
+// The fitted site as written under "site": the body's latitude convention named beside it.
+void write_site(const calib::CalibrationResult& result, const host::Config& cfg,
+                nlohmann::ordered_json& out) {
+  const SurfaceSite s = surface_site(result.site, cfg);
+  const astro::Body& body = astro::body(cfg.body_id);
+  out["site"]["lat_deg"] = s.site.lat_rad * kDegPerRad;
+  out["site"]["lon_deg"] = s.site.lon_rad * kDegPerRad;
+  out["site"]["latitude"] = body.planetocentric_latitude ? "planetocentric" : "geodetic";
+  if (body.planetocentric_latitude) out["site"]["lat_planetographic_deg"] = s.lat_normal_rad * kDegPerRad;
+  out["site"]["body"] = body.name;
 }
 
 // The campaign of the log text at one (geodetic) site: the apparent places and refraction are
@@ -134,13 +163,13 @@ bool calibrate_free_site(const std::string& log_text, const host::Config& cfg, d
     error = "no frame gives a fix with the configured calibration: no starting site";
     return false;
   }
-  site = geodetic_site(estimate, cfg);
+  site = surface_site(estimate, cfg).site;
   std::fprintf(stderr, "dss calibrate: no site given: starting at %.6f, %.6f (median of the fixes)\n",
                site.lat_rad * kDegPerRad, site.lon_rad * kDegPerRad);
   for (int round = 0; round < 2; ++round) {
     if (!campaign_at(log_text, cfg, site, campaign, stats, error)) return false;
     if (!calib::calibrate(campaign, start, options, result, error)) return false;
-    site = geodetic_site(result.site, cfg);
+    site = surface_site(result.site, cfg).site;
   }
   return true;
 }
@@ -237,21 +266,17 @@ int run_calibrate(int argc, char** argv) {
   std::ostringstream log_buffer;
   log_buffer << log.rdbuf();
   const std::string log_text = log_buffer.str();
-  // --body, else the configuration's "body"; a --body that contradicts the file is refused.
-  if (app.count("--body") > 0) {
-    astro::BodyId cli_body = astro::BodyId::kEarth;
-    astro::body_from_name(body, cli_body);
-    if (config.body_in_file && cli_body != config.body_id) {
-      std::fprintf(stderr, "dss calibrate: --body %s contradicts the configuration's \"body\": \"%s\"\n",
-                   body.c_str(), config.body.c_str());
-      return kExitUsage;
-    }
-    config.body_id = cli_body;
-    config.body = body;
-  }
-  if (config.body_id != astro::BodyId::kEarth && !site_options.given()) {
-    std::fprintf(stderr, "dss calibrate: off the Earth the site is not fitted: give the surveyed site (--site)\n");
+  // --body, else the configuration's "body" (a --body that contradicts the file is refused); the
+  // file's "height_m" when no height is on the command line.
+  if (!resolve_body_and_height(config, app.count("--body") > 0 ? &body : nullptr,
+                               site_options.height_given(), site.h_m, "dss calibrate"))
     return kExitUsage;
+  if (config.deflection_from_model) {
+    // The reduction takes one fixed plumb line at the site; a per-fix model is the solve's.
+    std::fprintf(stderr,
+                 "dss calibrate: \"deflection\": {\"source\": \"model\"} is not taken here: give the "
+                 "site's xi_arcsec and eta_arcsec (dss deflection --lat-deg .. --lon-deg .. prints them)\n");
+    return kExitRejected;
   }
   const calib::CalibrationParams start =
       calib::CalibrationParams::from_inclinometer(config.incl, config.dt_s, config.dphi_rad);
@@ -295,11 +320,7 @@ int run_calibrate(int argc, char** argv) {
     std::fprintf(stderr, "dss calibrate: report written to %s\n", report_path.c_str());
   }
   nlohmann::ordered_json out = calib::result_to_json(result);
-  if (result.site_fitted) {
-    const calib::CalSite g = geodetic_site(result.site, config);
-    out["site"]["lat_deg"] = g.lat_rad * kDegPerRad;  // geodetic: the deflection taken off
-    out["site"]["lon_deg"] = g.lon_rad * kDegPerRad;
-  }
+  if (result.site_fitted) write_site(result, config, out);
   std::vector<std::string> all_held = result.held_unobservable;
   all_held.insert(all_held.end(), held.begin(), held.end());
   out["held"] = all_held;

@@ -19,8 +19,9 @@ namespace dss::tools {
 // well defined, so tools simulate, calibrate and emulate up to there.
 inline constexpr double kMaxAbsSiteLatDeg = 89.9;
 inline constexpr double kMaxAbsSiteLonDeg = 180.0;
-// Site height above the ellipsoid: below the Dead Sea shore (-430 m) up to a stratospheric balloon.
-inline constexpr double kMinSiteHeightM = -1000.0;
+// Site height above the reference surface: below the Hellas floor on Mars (-8.2 km; the
+// firmware's body setting has the same floor) up to a stratospheric balloon.
+inline constexpr double kMinSiteHeightM = -12000.0;
 inline constexpr double kMaxSiteHeightM = 100000.0;
 
 // The bodies the tools know (--body); the first is the default. kBodiesWithModels: those of

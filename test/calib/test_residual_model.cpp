@@ -44,16 +44,16 @@ TEST(ResidualModel, TimingTurnsStarsWestAboutTheCip) {
   // Axis z: the first-order form of eq. 54, s(t + dt) = R3(omega dt) s(t).
   const Vec3 s = Vec3(0.3, -0.5, 0.8).normalized();
   const double dt = 123.4;
-  const Vec3T<double> a = advance_about_cip_t(s, Vec3::UnitZ(), dt);
+  const Vec3T<double> a = advance_about_cip_t(s, Vec3::UnitZ(), kEarthRateRadPerS, dt);
   const Vec3 want = rot3(kEarthRateRadPerS * dt) * s;
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(a.v[i], want(i), 1e-15);
   // A star on the meridian of longitude 0 moves west (toward -y) as time goes on.
-  const Vec3T<double> b = advance_about_cip_t(Vec3::UnitX(), Vec3::UnitZ(), 60.0);
+  const Vec3T<double> b = advance_about_cip_t(Vec3::UnitX(), Vec3::UnitZ(), kEarthRateRadPerS, 60.0);
   EXPECT_LT(b.v[1], 0.0);
   EXPECT_NEAR(std::atan2(b.v[1], b.v[0]), -kEarthRateRadPerS * 60.0, 1e-15);
   // A tilted axis: the component along the axis is kept, the angle about it is omega dt.
   const Vec3 p = Vec3(0.01, -0.02, 1.0).normalized();
-  const Vec3T<double> c = advance_about_cip_t(s, p, 3600.0);
+  const Vec3T<double> c = advance_about_cip_t(s, p, kEarthRateRadPerS, 3600.0);
   const Vec3 cv(c.v[0], c.v[1], c.v[2]);
   EXPECT_NEAR(cv.dot(p), s.dot(p), 1e-15);
   const Vec3 u0 = (s - s.dot(p) * p).normalized(), u1 = (cv - cv.dot(p) * p).normalized();
@@ -114,7 +114,7 @@ TEST(ResidualModel, TimingTurnMatchesTheAstronomyFastPath) {
   const Vec3 s = Vec3(-0.2, 0.6, 0.77).normalized();
   for (double angle : {1e-6, 3e-4, 0.02}) {
     const Vec3 want = eo.rotate_about_cip(s, angle);
-    const Vec3T<double> got = advance_about_cip_t(s, p, angle / kEarthRateRadPerS);
+    const Vec3T<double> got = advance_about_cip_t(s, p, kEarthRateRadPerS, angle / kEarthRateRadPerS);
     for (int i = 0; i < 3; ++i) EXPECT_NEAR(got.v[i], want(i), 1e-15) << angle;
   }
 }
@@ -129,12 +129,12 @@ TEST(ResidualModel, FrameResidualsTurnEachStarAboutTheCip) {
   const CalibrationParams& p = spec.truth;
   const CalFrame& f = c.frames[7];
   std::vector<double> e(f.stars.size());
-  frame_residuals_t(f, c.site, c.setup.c_sa, p.t_cal_c, p.x.data(), e.data());
+  frame_residuals_t(f, c.site, c.setup, p.t_cal_c, p.x.data(), e.data());
   const Vec3T<double> ga = gravity_a_t(f.incl, p.t_cal_c, p.x.data());
   const Vec3 g_s = c.setup.c_sa * Vec3(ga.v[0], ga.v[1], ga.v[2]);
   const Vec3T<double> gf = gravity_f_t(c.site.lat_rad, c.site.lon_rad, p.x[kDphi]);
   for (std::size_t i = 0; i < f.stars.size(); ++i) {
-    const Vec3T<double> sf = advance_about_cip_t(f.stars[i].s_f, f.cip_f, p.x[kDt]);
+    const Vec3T<double> sf = advance_about_cip_t(f.stars[i].s_f, f.cip_f, c.setup.rotation_rate_rad_per_s, p.x[kDt]);
     const double want = f.stars[i].s_s.dot(g_s) - (sf.v[0] * gf.v[0] + sf.v[1] * gf.v[1] + sf.v[2] * gf.v[2]);
     EXPECT_NEAR(e[i], want, 1e-15);
   }
