@@ -16,6 +16,7 @@ target_link_libraries(dss_tools_options PUBLIC dss_host dss_protocol CLI11::CLI1
 add_executable(dss
   dss_main.cpp
   cmd_calibrate.cpp
+  calibrate_site.cpp
   cmd_decode.cpp
   cmd_deflection.cpp
   command_link.cpp

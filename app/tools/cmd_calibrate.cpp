@@ -23,6 +23,7 @@
 #include "calib/result_json.hpp"
 #include "host/config.hpp"
 #include "tools/body_options.hpp"
+#include "tools/calibrate_site.hpp"
 #include "tools/output_file.hpp"
 #include "tools/shared_options.hpp"
 #include "tools/subcommands.hpp"
@@ -100,78 +101,6 @@ void print_log_stats(const calib::LogCampaignStats& stats, const host::Config& c
                  "they carry no information on K_S and K_Z\n",
                  stats.frames_without_temp, lines.c_str(), config.incl.t_cal_c);
   }
-}
-
-// The fitted (astronomic, ellipsoid-normal) site in the convention the tools read and write
-// (docs/bodies.md): the configured deflection xi, eta taken off gives the geodetic
-// (planetographic) latitude; on a body whose fixes report planetocentric latitudes it is then
-// converted to the observer's planetocentric latitude at h_m, as `--site` takes it.
-struct SurfaceSite {
-  calib::CalSite site;          // lat: geodetic on the Earth, planetocentric on Mars and the Moon
-  double lat_normal_rad = 0.0;  // geodetic / planetographic (the ellipsoid normal)
-};
-
-SurfaceSite surface_site(const calib::CalSite& astronomic, const host::Config& cfg) {
-  SurfaceSite out;
-  out.site = astronomic;
-  out.lat_normal_rad = astronomic.lat_rad - cfg.xi_arcsec * kRadPerArcsec;
-  out.site.lon_rad =
-      astronomic.lon_rad - cfg.eta_arcsec * kRadPerArcsec / std::cos(out.lat_normal_rad);
-  const astro::Body& body = astro::body(cfg.body_id);
-  out.site.lat_rad = body.planetocentric_latitude
-                         ? astro::planetocentric_from_planetographic_rad(body.surface, out.lat_normal_rad,
-                                                                         astronomic.h_m)
-                         : out.lat_normal_rad;
-  return out;
-}
-
-// The fitted site as written under "site": the body's latitude convention named beside it.
-void write_site(const calib::CalibrationResult& result, const host::Config& cfg,
-                nlohmann::ordered_json& out) {
-  const SurfaceSite s = surface_site(result.site, cfg);
-  const astro::Body& body = astro::body(cfg.body_id);
-  out["site"]["lat_deg"] = s.site.lat_rad * kDegPerRad;
-  out["site"]["lon_deg"] = s.site.lon_rad * kDegPerRad;
-  out["site"]["latitude"] = body.planetocentric_latitude ? "planetocentric" : "geodetic";
-  if (body.planetocentric_latitude) out["site"]["lat_planetographic_deg"] = s.lat_normal_rad * kDegPerRad;
-  out["site"]["body"] = body.name;
-}
-
-// The campaign of the log text at one (geodetic) site: the apparent places and refraction are
-// reduced there.
-bool campaign_at(const std::string& log_text, const host::Config& cfg, const calib::CalSite& site,
-                 calib::Campaign& campaign, calib::LogCampaignStats& stats, std::string& error) {
-  std::istringstream log(log_text);
-  stats = calib::LogCampaignStats{};
-  calib::LogCampaignOptions options;
-  options.body = cfg.body_id;  // docs/bodies.md: orientation, surface and air of the site's body
-  return calib::campaign_from_log(log, cfg, site, options, campaign, stats, error);
-}
-
-// Without a known site: the log reduced at a provisional site, a starting site from the median
-// of the per-frame fixes, the log reduced again there, the fit, and once more at the fitted site
-// (so the reduction's site-dependent terms, refraction and diurnal aberration, are the fit's).
-bool calibrate_free_site(const std::string& log_text, const host::Config& cfg, double h_m,
-                         const calib::CalibrationParams& start,
-                         const calib::CalibrationOptions& options, calib::Campaign& campaign,
-                         calib::LogCampaignStats& stats, calib::CalibrationResult& result,
-                         std::string& error) {
-  calib::CalSite site{defaults::kSiteLatDeg * kRadPerDeg, defaults::kSiteLonDeg * kRadPerDeg, h_m};
-  if (!campaign_at(log_text, cfg, site, campaign, stats, error)) return false;
-  calib::CalSite estimate;
-  if (!calib::estimate_site(campaign, start, estimate)) {
-    error = "no frame gives a fix with the configured calibration: no starting site";
-    return false;
-  }
-  site = surface_site(estimate, cfg).site;
-  std::fprintf(stderr, "dss calibrate: no site given: starting at %.6f, %.6f (median of the fixes)\n",
-               site.lat_rad * kDegPerRad, site.lon_rad * kDegPerRad);
-  for (int round = 0; round < 2; ++round) {
-    if (!campaign_at(log_text, cfg, site, campaign, stats, error)) return false;
-    if (!calib::calibrate(campaign, start, options, result, error)) return false;
-    site = surface_site(result.site, cfg).site;
-  }
-  return true;
 }
 
 }  // namespace
@@ -271,11 +200,9 @@ int run_calibrate(int argc, char** argv) {
   if (!resolve_body_and_height(config, app.count("--body") > 0 ? &body : nullptr,
                                site_options.height_given(), site.h_m, "dss calibrate"))
     return kExitUsage;
-  if (config.deflection_from_model) {
-    // The reduction takes one fixed plumb line at the site; a per-fix model is the solve's.
-    std::fprintf(stderr,
-                 "dss calibrate: \"deflection\": {\"source\": \"model\"} is not taken here: give the "
-                 "site's xi_arcsec and eta_arcsec (dss deflection --lat-deg .. --lon-deg .. prints them)\n");
+  SiteReduction reduction;
+  if (!reduction.init(config, log_text, error)) {
+    std::fprintf(stderr, "dss calibrate: %s\n", error.c_str());
     return kExitRejected;
   }
   const calib::CalibrationParams start =
@@ -290,8 +217,8 @@ int run_calibrate(int argc, char** argv) {
   calib::LogCampaignStats stats;
   calib::CalibrationResult result;
   const bool fitted = options.fit_site
-      ? calibrate_free_site(log_text, config, site.h_m, start, options, campaign, stats, result, error)
-      : campaign_at(log_text, config, site, campaign, stats, error) &&
+      ? reduction.calibrate_free_site(site.h_m, start, options, campaign, stats, result, error)
+      : reduction.campaign_at(site, campaign, stats, error) &&
             calib::calibrate(campaign, start, options, result, error);
   print_log_stats(stats, config);
   if (!fitted) {
@@ -299,6 +226,7 @@ int run_calibrate(int argc, char** argv) {
     return 1;
   }
   const std::vector<std::string> held = hold_unobservable(campaign, start, options, result);
+  reduction.add_plumb_line_sigma(result);
   const std::vector<std::string> at_bound = params_at_bound(result);
   if (!dump_path.empty()) {
     OutputFile dump(dump_path);
@@ -320,7 +248,7 @@ int run_calibrate(int argc, char** argv) {
     std::fprintf(stderr, "dss calibrate: report written to %s\n", report_path.c_str());
   }
   nlohmann::ordered_json out = calib::result_to_json(result);
-  if (result.site_fitted) write_site(result, config, out);
+  if (result.site_fitted) reduction.write_site(result, out);
   std::vector<std::string> all_held = result.held_unobservable;
   all_held.insert(all_held.end(), held.begin(), held.end());
   out["held"] = all_held;

@@ -240,7 +240,8 @@ int run_simulate(int argc, char** argv) {
       std::fprintf(stderr, "dss simulate: %s\n", error.c_str());
       return kExitRejected;
     }
-    const host::DeflectionAtFix d = deflection_at_site(model)(lat_graphic_rad, lon_deg * kRadPerDeg, h_m, t0);
+    // The model takes the body's own latitude convention (planetocentric on Mars), as the solve.
+    const host::DeflectionAtFix d = deflection_at_site(model)(lat_deg * kRadPerDeg, lon_deg * kRadPerDeg, h_m, t0);
     xi_rad = d.xi_rad;
     eta_rad = d.eta_rad;
   }

@@ -56,5 +56,5 @@ set_tests_properties(calib.simulate_campaigns PROPERTIES LABELS slow TIMEOUT 300
 # dss calibrate on Mars and the Moon without a known site: the free-site fit's fixes at new
 # orientations agree with each other as well as a known-site calibration's (about 2 s).
 add_test(NAME calib.free_site_bodies
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli_calibrate_bodies_test.py $<TARGET_FILE:dss>)
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/free-site-bodies --check --dss $<TARGET_FILE:dss>)
 set_tests_properties(calib.free_site_bodies PROPERTIES LABELS slow TIMEOUT 60)
