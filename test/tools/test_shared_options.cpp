@@ -51,12 +51,12 @@ TEST(SharedOptions, SiteRangesAreTheOptionsRanges) {
   std::string error;
   Site s;
   EXPECT_TRUE(parse_site_text("89.9,180,100000", SiteHeight::kOptional, s, error)) << error;
-  EXPECT_TRUE(parse_site_text("-89.9,-180,-1000", SiteHeight::kOptional, s, error)) << error;
+  EXPECT_TRUE(parse_site_text("-89.9,-180,-12000", SiteHeight::kOptional, s, error)) << error;
   EXPECT_FALSE(parse_site_text("89.95,0", SiteHeight::kOptional, s, error));
   EXPECT_NE(error.find("latitude"), std::string::npos) << error;
   EXPECT_FALSE(parse_site_text("0,180.5", SiteHeight::kOptional, s, error));
   EXPECT_NE(error.find("longitude"), std::string::npos) << error;
-  EXPECT_FALSE(parse_site_text("0,0,-1001", SiteHeight::kOptional, s, error));
+  EXPECT_FALSE(parse_site_text("0,0,-12001", SiteHeight::kOptional, s, error));
   EXPECT_NE(error.find("height"), std::string::npos) << error;
 
   CLI::App app;
