@@ -116,7 +116,7 @@ int run_calibrate(int argc, char** argv) {
       ->required();
   app.add_option("--log", log_path, "observation log (JSON Lines)")->required();
   // A calibration site is surveyed truth: all three coordinates, none defaulted. Without one the
-  // site is fitted (its height from --h-m or the default).
+  // site is fitted (its height from --h-m, else the configuration's "height_m", else 0).
   SiteOptions site_options(app, SiteHeight::kRequired, SiteNeed::kOptional);
   add_body_option(app, body, kBodiesWithModels);
   auto* fit_opt = app.add_option("--fit", fit_list, "comma-separated parameters to fit (default all)");
@@ -144,7 +144,8 @@ int run_calibrate(int argc, char** argv) {
   app.footer(
       "Without --site (or --lat-deg/--lon-deg) the site's latitude and longitude are fitted with "
       "the orientation-dependent parameters, dt_s and dphi_rad are held (they only move the "
-      "whole site) and \"site\" is written; sigma_T is then undefined. "
+      "whole site) and \"site\" is written (on Mars and the Moon planetocentric, as --site takes "
+      "it; docs/bodies.md); sigma_T is then undefined. "
       "Parameters the data cannot observe are held at the configuration's value and listed in "
       "\"held\". A parameter still on the bound of its validity box makes the result "
       "\"usable\": false and the exit status 1 unless --allow-partial; dss upload-calibration "

@@ -6,7 +6,8 @@ add_executable(dss_calib_tests
   test_residual_model.cpp
   test_parameters.cpp
   test_calibrate.cpp
-  test_result_json.cpp)
+  test_result_json.cpp
+  test_campaign_bodies.cpp)
 target_link_libraries(dss_calib_tests PRIVATE dss_calib_testing dss_astro GTest::gtest_main dss_warnings)
 gtest_discover_tests(dss_calib_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
