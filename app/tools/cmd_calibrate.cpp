@@ -106,7 +106,8 @@ void print_log_stats(const calib::LogCampaignStats& stats, const host::Config& c
 }  // namespace
 
 int run_calibrate(int argc, char** argv) {
-  CLI::App app{"Fit the calibration (paper Table 1) at a known site from an observation log.\n"
+  CLI::App app{"Fit the calibration (paper Table 1) from an observation log, at a known site or "
+               "without one, on the Earth, Mars or the Moon.\n"
                "Parameters: r_x1 r_x2 r_x3 r_y1 r_y2 r_y3 dt_s dphi_rad S_x S_y K_S_x K_S_y K_Z_x "
                "K_Z_y (groups: r_x r_y S K_S K_Z)."};
   app.name("dss calibrate");
