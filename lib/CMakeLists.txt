@@ -10,6 +10,7 @@ target_link_libraries(dss_assert PRIVATE dss_warnings dss_firmware_codegen)
 
 # The allocation-free core (firmware path): fixed-size Eigen, no I/O, no heap, no exceptions.
 add_library(dss_core STATIC
+  core/calibration_covariance.cpp
   core/checked_inverse.cpp
   core/chi_square.cpp
   core/covariance.cpp

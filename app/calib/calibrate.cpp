@@ -17,6 +17,7 @@
 #include "core/frames.hpp"
 #include "core/metrics.hpp"
 #include "core/star_batch.hpp"
+#include "host/calibration_settings.hpp"
 
 namespace dss::calib {
 
@@ -427,19 +428,49 @@ Eigen::VectorXd scales_of(const std::vector<int>& cols) {
   return v;
 }
 
-// What held parameters' prior sigmas add to the fitted columns' covariance (prior units): the
-// fit moves by -A^-1 J^T J_h dh when the held values are off by dh.
-Eigen::MatrixXd held_prior_covariance(const Linearisation& lin, const Linearisation& held,
-                                      const std::vector<int>& held_cols, const Eigen::MatrixXd& ainv,
-                                      const CalibrationOptions& o) {
-  const Eigen::MatrixXd sens = -ainv * lin.jw.transpose() * held.jw;
-  Eigen::VectorXd var(static_cast<Eigen::Index>(held_cols.size()));
-  for (Eigen::Index a = 0; a < var.size(); ++a) {
+// The held parameters' prior variances (prior units) and the fit's response to them: the fit
+// moves by S dh = -A^-1 J^T J_h dh when the held values are off by dh.
+struct HeldResponse {
+  Eigen::MatrixXd sens;  // S: fitted columns x held columns
+  Eigen::VectorXd var;   // P_h (diagonal)
+};
+
+HeldResponse held_response(const Linearisation& lin, const Linearisation& held,
+                           const std::vector<int>& held_cols, const Eigen::MatrixXd& ainv,
+                           const CalibrationOptions& o) {
+  HeldResponse h;
+  h.sens = -ainv * lin.jw.transpose() * held.jw;
+  h.var.resize(static_cast<Eigen::Index>(held_cols.size()));
+  for (Eigen::Index a = 0; a < h.var.size(); ++a) {
     const int j = held_cols[static_cast<std::size_t>(a)];
     const double s = o.held_prior_sigma[static_cast<std::size_t>(j)] / column_scale(j);
-    var(a) = s * s;
+    h.var(a) = s * s;
   }
-  return sens * var.asDiagonal() * sens.transpose();
+  return h;
+}
+
+// The 14 x 14 in parameter units: the fitted block (cov_scaled, site columns left out), the
+// held priors and the fitted-held cross-terms S P_h.
+void fill_calibration_cov(const Eigen::MatrixXd& cov_scaled, const std::vector<int>& cols,
+                          const HeldResponse* held, const std::vector<int>& held_cols,
+                          CalibrationResult& r) {
+  r.calibration_cov.setZero();
+  const auto at = [&](int a, int b, double v) { r.calibration_cov(a, b) = v * column_scale(a) * column_scale(b); };
+  for (std::size_t a = 0; a < cols.size(); ++a)
+    for (std::size_t b = 0; b < cols.size(); ++b)
+      if (cols[a] < kNumParams && cols[b] < kNumParams)
+        at(cols[a], cols[b], cov_scaled(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)));
+  if (!held) return;
+  for (std::size_t h = 0; h < held_cols.size(); ++h) {
+    const auto hi = static_cast<Eigen::Index>(h);
+    at(held_cols[h], held_cols[h], held->var(hi));
+    for (std::size_t a = 0; a < cols.size(); ++a) {
+      if (cols[a] >= kNumParams) continue;
+      const double c = held->sens(static_cast<Eigen::Index>(a), hi) * held->var(hi);
+      at(cols[a], held_cols[h], c);
+      at(held_cols[h], cols[a], c);
+    }
+  }
 }
 
 Eigen::Matrix2d site_ne_m2(const Eigen::Matrix2d& cov_ll, const CalSite& site, const Ellipsoid& e) {
@@ -462,8 +493,13 @@ void covariances(const Linearisation& lin, const Linearisation* held,
   r.chi2_reduced = s2;
   const Eigen::MatrixXd ainv = normal_inverse(lin.jw);
   Eigen::MatrixXd cov_scaled = s2 * ainv;  // in prior units
-  if (held) cov_scaled += held_prior_covariance(lin, *held, held_cols, ainv, o);
+  HeldResponse response;
+  if (held) {
+    response = held_response(lin, *held, held_cols, ainv, o);
+    cov_scaled += response.sens * response.var.asDiagonal() * response.sens.transpose();
+  }
   cov_scaled = (0.5 * (cov_scaled + cov_scaled.transpose())).eval();  // exactly symmetric
+  fill_calibration_cov(cov_scaled, cols, held ? &response : nullptr, held_cols, r);
   const Eigen::VectorXd prior = scales_of(cols);
   r.covariance = prior.asDiagonal() * cov_scaled * prior.asDiagonal();
 
@@ -760,6 +796,10 @@ void analyse(const Campaign& c, const CalibrationParams& start, const Calibratio
   Linearisation held;
   if (!held_cols.empty()) held = linearise(fp.costs, fp.m, held_cols, st.x.data(), st.site, false);
   covariances(lin, held_cols.empty() ? nullptr : &held, cols, held_cols, o, c, r);
+  r.calibration_cov_error = host::calibration_cov_error(r.calibration_cov);
+  if (!r.calibration_cov_error.empty())
+    r.warnings.push_back("calibration_cov is not written (" + r.calibration_cov_error +
+                         "): hold the parameters these data cannot determine (--omit)");
   r.svd = observability(lin0.jw, cols);
   const std::vector<bool> unobs = flag_unobservable(lin0.jw, cols, st, o, r);
   flag_coupled(cols, unobs, o, r);

@@ -85,6 +85,15 @@ struct CalibrationResult {
   // parameter units (site in rad); includes what held parameters' prior sigmas pass on.
   Eigen::MatrixXd covariance;
   Eigen::MatrixXd correlation;   // same columns
+  // The 14 parameters' joint covariance in kParamNames order (parameter units): fitted ones as
+  // `covariance`, held ones their prior variance (0 without a prior), and the cross-terms the
+  // fit's linear response to the held values gives (S P_h and S P_h S^T). What a fix made with
+  // this calibration adds to its covariance (docs/calibration.md).
+  Eigen::Matrix<double, kNumParams, kNumParams> calibration_cov =
+      Eigen::Matrix<double, kNumParams, kNumParams>::Zero();
+  // Why calibration_cov is no usable covariance (empty: it is), e.g. an unobservable parameter's
+  // variance beyond its firmware range; the output then leaves it out and says so.
+  std::string calibration_cov_error;
   Observability svd;
   MetricsSummary before, after;
   double cost_initial = 0.0;     // 1/2 sum of whitened residuals squared, inlier stars

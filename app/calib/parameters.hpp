@@ -6,6 +6,7 @@
 #include <string>
 #include <string_view>
 
+#include "core/calibration_covariance.hpp"
 #include "core/inclinometer_model.hpp"
 
 namespace dss::calib {
@@ -22,9 +23,15 @@ enum ParamIndex : int {
   kKZx, kKZy,            // K_Z, rad per degC
 };
 
-inline constexpr std::array<std::string_view, kNumParams> kParamNames = {
-    "r_x1", "r_x2", "r_x3", "r_y1", "r_y2", "r_y3", "dt_s",
-    "dphi_rad", "S_x", "S_y", "K_S_x", "K_S_y", "K_Z_x", "K_Z_y"};
+// The flight code's calibration covariance uses the same vector (core/calibration_covariance.hpp).
+static_assert(kNumParams == kCalibrationParams);
+static_assert(int{kRx1} == int{kCalRx1} && int{kRy1} == int{kCalRy1} && int{kDt} == int{kCalDt} &&
+              int{kDphi} == int{kCalDphi} && int{kSx} == int{kCalSx} && int{kKSx} == int{kCalKSx} &&
+              int{kKZx} == int{kCalKZx} && int{kKZy} == int{kCalKZy});
+
+// Their names and units (the flight code's list).
+inline constexpr std::array<std::string_view, kNumParams> kParamNames = kCalibrationParamNames;
+inline constexpr std::array<std::string_view, kNumParams> kParamUnits = kCalibrationParamUnits;
 
 // A plausible size of each parameter's error before calibration (its prior scale). The
 // observability analysis measures the Jacobian's columns in these units, so that a direction

@@ -61,6 +61,22 @@ ordered_json metrics_to_json(const MetricsSummary& m) {
   return j;
 }
 
+ordered_json calibration_cov_to_json(const CalibrationResult& r) {
+  ordered_json j;
+  ordered_json names = ordered_json::array(), units = ordered_json::array(), matrix = ordered_json::array();
+  for (int a = 0; a < kNumParams; ++a) {
+    names.push_back(kParamNames[static_cast<std::size_t>(a)]);
+    units.push_back(kParamUnits[static_cast<std::size_t>(a)]);
+    ordered_json row = ordered_json::array();
+    for (int b = 0; b < kNumParams; ++b) row.push_back(r.calibration_cov(a, b));
+    matrix.push_back(row);
+  }
+  j["names"] = names;
+  j["units"] = units;
+  j["matrix"] = matrix;
+  return j;
+}
+
 ordered_json result_to_json(const CalibrationResult& r) {
   ordered_json j;
   j["calibration"] = calibration_to_json(r.fitted);
@@ -118,6 +134,7 @@ ordered_json result_to_json(const CalibrationResult& r) {
   }
   j["covariance"]["names"] = names;
   j["covariance"]["matrix"] = cov;
+  if (r.calibration_cov_error.empty()) j["calibration_cov"] = calibration_cov_to_json(r);
   j["unobservable"] = r.unobservable;
   ordered_json coupled = ordered_json::array();
   for (const auto& [a, b] : r.coupled) coupled.push_back({a, b});

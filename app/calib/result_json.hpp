@@ -21,9 +21,13 @@ nlohmann::ordered_json site_to_json(const CalibrationResult& r);
 
 nlohmann::ordered_json metrics_to_json(const MetricsSummary& m);
 
+// "calibration_cov": {"names", "units", "matrix"}: the 14 x 14 joint covariance in kParamNames
+// order (CalibrationResult::calibration_cov), as the configuration reads it back.
+nlohmann::ordered_json calibration_cov_to_json(const CalibrationResult& r);
+
 // The whole result: calibration, sigma, site (free-site fit only), metrics, svd, fit,
 // correlation, covariance (the fitted columns of svd.names, parameter units, site in rad),
-// unobservable, coupled, warnings.
+// calibration_cov (all 14 parameters), unobservable, coupled, warnings.
 nlohmann::ordered_json result_to_json(const CalibrationResult& r);
 
 }  // namespace dss::calib

@@ -1,6 +1,7 @@
 #include "host/calibration_settings.hpp"
 
 #include <cmath>
+#include <array>
 #include <cstdio>
 
 namespace dss::host {
@@ -65,6 +66,63 @@ std::string calibration_range_error(const protocol::CalibrationSettings& s) {
   RangeCheck check;
   protocol::visit_fields(copy, check);
   return check.error();
+}
+
+}  // namespace dss::host
+
+namespace dss::host {
+
+namespace {
+
+// The firmware's range of each of the 14 parameters (SET_CALIBRATION's field list, whose first
+// 14 fields are the covariance's order).
+struct RangeList {
+  std::array<double, kCalibrationParams> half{};
+  int n = 0;
+  void f64(double&, double lo, double hi) {
+    if (n < kCalibrationParams) half[static_cast<std::size_t>(n)] = 0.5 * (hi - lo);
+    ++n;
+  }
+};
+
+std::string param_name(int i) { return std::string(kCalibrationParamNames[static_cast<std::size_t>(i)]); }
+
+std::string pair_defect(const CalibrationCovMatrix& p) {
+  for (int i = 0; i < kCalibrationParams; ++i) {
+    for (int j = i + 1; j < kCalibrationParams; ++j) {
+      const double scale = std::sqrt(p(i, i) * p(j, j));
+      if (std::fabs(p(i, j) - p(j, i)) > 1e-9 * scale)
+        return "calibration_cov.matrix is not symmetric: (" + param_name(i) + ", " + param_name(j) +
+               ") differs from (" + param_name(j) + ", " + param_name(i) + ")";
+      if (std::fabs(p(i, j)) > (1.0 + 1e-9) * scale)
+        return "calibration_cov.matrix: the correlation of " + param_name(i) + " and " + param_name(j) +
+               " is beyond 1 (a zero variance allows no covariance)";
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
+std::string calibration_cov_error(const CalibrationCovMatrix& p) {
+  if (!p.allFinite()) return "calibration_cov.matrix must be finite";
+  protocol::CalibrationSettings bounds{};
+  RangeList ranges;
+  protocol::visit_fields(bounds, ranges);
+  for (int i = 0; i < kCalibrationParams; ++i) {
+    const double half = ranges.half[static_cast<std::size_t>(i)];
+    if (p(i, i) >= 0.0 && p(i, i) <= half * half) continue;
+    char buf[240];
+    std::snprintf(buf, sizeof buf,
+                  "calibration_cov.matrix: the variance of %s (%.6g %s^2) is negative or beyond its "
+                  "firmware half-range squared (%.6g): check the units",
+                  param_name(i).c_str(), p(i, i),
+                  std::string(kCalibrationParamUnits[static_cast<std::size_t>(i)]).c_str(), half * half);
+    return buf;
+  }
+  if (std::string why = pair_defect(p); !why.empty()) return why;
+  if (calibration_cov_valid(p) != Status::kOk) return "calibration_cov.matrix is not positive semi-definite";
+  return "";
 }
 
 }  // namespace dss::host

@@ -18,4 +18,10 @@ const char* calibration_field_name(int i);
 // e.g. "calibration.T_cal_c = 1e+308 is outside the firmware's range [-60, 85]".
 std::string calibration_range_error(const protocol::CalibrationSettings& s);
 
+// Empty when `p` is a usable calibration covariance (docs/file-formats.md, "calibration_cov"):
+// finite, each variance within its parameter's firmware half-range squared (a unit slip such as
+// arcsec for rad shows), symmetric, correlations within 1, positive semi-definite. Else the
+// first defect, naming the parameters.
+std::string calibration_cov_error(const CalibrationCovMatrix& p);
+
 }  // namespace dss::host

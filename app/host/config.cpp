@@ -7,6 +7,7 @@
 #include <optional>
 #include <sstream>
 
+#include "host/calibration_settings.hpp"
 #include "host/input_fields.hpp"
 #include "host/validated_json.hpp"
 
@@ -59,6 +60,29 @@ bool parse_deflection(const json& o, FieldReader& in, Config& c) {
   return true;
 }
 
+// "calibration_cov": names (in the flight code's order), optional units, the 14 x 14 matrix; each
+// variance within its parameter's firmware half-range squared (a unit slip, arcsec for rad, shows).
+bool parse_calibration_cov(const json& root, FieldReader& in, Config& c) {
+  const json* o = nullptr;
+  if (!in.object(root, "", "calibration_cov", o)) return false;
+  if (!o) return true;
+  const std::string p = "calibration_cov";
+  bool names = false, units = false, matrix = false;
+  std::vector<double> v;
+  if (!in.name_list(*o, p, "names", names) || !in.name_list(*o, p, "units", units) ||
+      !in.square_matrix(*o, p, "matrix", v, matrix))
+    return false;
+  if (!names) return in.fail(p, "calibration_cov needs \"names\" (the parameters of its rows, in order)");
+  if (!matrix) return in.fail(p, "calibration_cov needs \"matrix\" (14 rows of 14 numbers)");
+  CalibrationCovMatrix m;
+  for (int r = 0; r < kCalibrationParams; ++r)
+    for (int k = 0; k < kCalibrationParams; ++k) m(r, k) = v[static_cast<std::size_t>(r * kCalibrationParams + k)];
+  if (const std::string why = calibration_cov_error(m); !why.empty()) return in.fail(p + ".matrix", why);
+  c.calibration_cov.present = true;
+  c.calibration_cov.p = 0.5 * (m + m.transpose());
+  return true;
+}
+
 bool parse_object(const json& root, FieldReader& in, Config& c) {
   if (!in.known_keys(root, "")) return false;
   double m[9];
@@ -89,6 +113,7 @@ bool parse_object(const json& root, FieldReader& in, Config& c) {
         !in.numbers(*o, p, "K_Z", c.incl.k_zero_rad_per_c, present))
       return false;
   }
+  if (!parse_calibration_cov(root, in, c)) return false;
   if (!in.object(root, "", "eop", o)) return false;
   if (o) {
     double xp = 0, yp = 0, dx = 0, dy = 0;

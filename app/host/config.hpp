@@ -10,6 +10,7 @@
 #include "astro/body.hpp"
 #include "astro/earth_orientation.hpp"
 #include "astro/refraction.hpp"
+#include "core/calibration_covariance.hpp"
 #include "core/covariance.hpp"
 #include "core/inclinometer_model.hpp"
 #include "core/types.hpp"
@@ -26,6 +27,8 @@ struct Config {
   InclinometerCalibration incl;  // calibration r_x, r_y, S, K_S, K_Z, T_cal_c
   double dt_s = 0.0;             // calibration timing offset (true - stamped)
   double dphi_rad = 0.0;         // calibration latitude bias (reported = solved + dphi)
+  // "calibration_cov" (docs/file-formats.md): the calibration's covariance, which fixes add.
+  CalibrationCovariance calibration_cov;
   astro::EarthOrientationParams eop;
   astro::Atmosphere atmosphere;
   NoiseModel noise;              // sigma_star / sigma_incl / sigma_floor (arcsec in the file)

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/calibration_covariance.hpp"
 #include "host/observation_log.hpp"
 #include "protocol/settings.hpp"
 
@@ -77,6 +78,22 @@ std::vector<InputField> make_config_fields() {
   t.push_back(arr("calibration.K_S", 2, "1/deg C", cal[10], kFirmware, "scale temperature coefficients"));
   t.push_back(arr("calibration.K_Z", 2, "rad/deg C", cal[12], kFirmware, "zero temperature coefficients"));
   t.push_back(num("calibration.T_cal_c", "deg C", cal[14], kFirmware, "reference temperature"));
+  std::string names, units;
+  for (int i = 0; i < kCalibrationParams; ++i) {
+    names.append(i ? "|" : "").append(kCalibrationParamNames[static_cast<std::size_t>(i)]);
+    units.append(i ? "|" : "").append(kCalibrationParamUnits[static_cast<std::size_t>(i)]);
+  }
+  t.push_back(obj("calibration_cov", "the calibration's 14 x 14 covariance, as dss calibrate writes it "
+                                     "(docs/calibration.md): fixes add its effect to their covariance"));
+  t.push_back({"calibration_cov.names", FieldKind::kNameList, kCalibrationParams, "", 0, 0, names, "host",
+               "the parameters of the rows and columns, in this order"});
+  t.push_back({"calibration_cov.units", FieldKind::kNameList, kCalibrationParams, "", 0, 0, units, "host",
+               "their units (optional; checked when given)"});
+  // Each element bounded by the largest variance: dt's (60 s)^2; each variance also by its own
+  // parameter's firmware half-range squared (config.cpp).
+  t.push_back({"calibration_cov.matrix", FieldKind::kSquareMatrix, kCalibrationParams, "unit_i unit_j",
+               -3600.0, 3600.0, "", "host: firmware calibration ranges",
+               "symmetric, positive semi-definite; 1 sigma within each parameter's firmware half-range"});
   t.push_back(obj("eop", "Earth orientation parameters (IERS Bulletin A)"));
   t.push_back(num("eop.dut1_s", "s", eop[0], kFirmware, "UT1 - UTC"));
   t.push_back(num("eop.xp_arcsec", "arcsec", eop[1], kFirmware, "polar motion x"));
@@ -374,6 +391,51 @@ bool FieldReader::matrix3(const json& obj, const std::string& path, const char* 
     for (std::size_t k = 0; k < 3; ++k)
       if (!element(*f, rp + "[" + std::to_string(k) + "]", row[k], out[r][k])) return false;
   }
+  present = true;
+  return true;
+}
+
+bool FieldReader::square_matrix(const json& obj, const std::string& path, const char* key,
+                                std::vector<double>& out, bool& present) {
+  present = false;
+  const std::string full = join(path, key);
+  const InputField* f = spec(full, FieldKind::kSquareMatrix);
+  if (!f) return false;
+  const auto it = obj.find(key);
+  if (it == obj.end() || it->is_null()) return true;
+  const auto n = static_cast<std::size_t>(f->size);
+  const std::string shape = std::to_string(n) + "x" + std::to_string(n);
+  if (!it->is_array() || it->size() != n) return fail(full, full + " must be a " + shape + " array (rows)");
+  out.assign(n * n, 0.0);
+  for (std::size_t r = 0; r < n; ++r) {
+    const json& row = (*it)[r];
+    const std::string rp = full + "[" + std::to_string(r) + "]";
+    if (!row.is_array() || row.size() != n)
+      return fail(full, rp + " must be an array of " + std::to_string(n) + " numbers");
+    for (std::size_t k = 0; k < n; ++k)
+      if (!element(*f, rp + "[" + std::to_string(k) + "]", row[k], out[r * n + k])) return false;
+  }
+  present = true;
+  return true;
+}
+
+bool FieldReader::name_list(const json& obj, const std::string& path, const char* key, bool& present) {
+  present = false;
+  const std::string full = join(path, key);
+  const InputField* f = spec(full, FieldKind::kNameList);
+  if (!f) return false;
+  const auto it = obj.find(key);
+  if (it == obj.end() || it->is_null()) return true;
+  std::string list = f->choices;
+  std::replace(list.begin(), list.end(), '|', ',');
+  const std::string must = full + " must be [" + list + "] in this order";
+  if (!it->is_array() || it->size() != static_cast<std::size_t>(f->size)) return fail(full, must);
+  std::string joined;
+  for (std::size_t i = 0; i < it->size(); ++i) {
+    if (!(*it)[i].is_string()) return fail(full, must);
+    joined.append(i ? "|" : "").append((*it)[i].get<std::string>());
+  }
+  if (joined != f->choices) return fail(full, must);
   present = true;
   return true;
 }

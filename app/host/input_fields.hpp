@@ -23,12 +23,14 @@ enum class FieldKind : std::uint8_t {
   kMatrix3,      // 3 rows of 3 finite numbers, each in [lo, hi]
   kString,       // one of `choices` ("" = any string, checked by its parser)
   kArray,        // an array of the objects described by "<path>[]" fields
+  kSquareMatrix, // `size` rows of `size` finite numbers, each in [lo, hi]
+  kNameList,     // `size` strings, exactly the names of `choices` in that order
 };
 
 struct InputField {
   std::string path;     // "calibration.T_cal_c", "stars[].ra"
   FieldKind kind = FieldKind::kNumber;
-  int size = 0;         // kNumberArray
+  int size = 0;         // kNumberArray, kSquareMatrix, kNameList
   std::string unit;     // "deg C", "arcsec", "" for none
   double lo = 0.0, hi = 0.0;
   std::string choices;  // kString: "earth", "refco|bennett"
@@ -66,6 +68,11 @@ class FieldReader {
                bool& present);
   bool matrix3(const nlohmann::json& obj, const std::string& path, const char* key,
                double (&out)[3][3], bool& present);
+  // A square matrix (rows) of f.size x f.size numbers into `out` (row-major, size^2 values).
+  bool square_matrix(const nlohmann::json& obj, const std::string& path, const char* key,
+                     std::vector<double>& out, bool& present);
+  // A list of names that must equal the field's `choices` in order.
+  bool name_list(const nlohmann::json& obj, const std::string& path, const char* key, bool& present);
   bool string(const nlohmann::json& obj, const std::string& path, const char* key,
               std::optional<std::string>& out);
   bool object(const nlohmann::json& obj, const std::string& path, const char* key,

@@ -53,6 +53,7 @@ fix::PipelineConfig pipeline_config(const Config& c, const PipelineOptions& o) {
   p.atmosphere = c.atmosphere;
   p.dt_s = c.dt_s;
   p.dphi_rad = c.dphi_rad;
+  p.calibration_cov = c.calibration_cov;
   p.xi_rad = c.xi_arcsec * kRadPerArcsec;
   p.eta_rad = c.eta_arcsec * kRadPerArcsec;
   p.unit_norm = o.unit_norm;

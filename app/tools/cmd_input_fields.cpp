@@ -21,12 +21,14 @@ std::string kind_text(const host::InputField& f) {
     case host::FieldKind::kMatrix3: return "3x3 numbers";
     case host::FieldKind::kString: return "string";
     case host::FieldKind::kArray: return "array";
+    case host::FieldKind::kSquareMatrix: return std::to_string(f.size) + "x" + std::to_string(f.size) + " numbers";
+    case host::FieldKind::kNameList: return std::to_string(f.size) + " names";
   }
   return "?";
 }
 
 std::string range_text(const host::InputField& f) {
-  if (f.kind == host::FieldKind::kString) {
+  if (f.kind == host::FieldKind::kString || f.kind == host::FieldKind::kNameList) {
     std::string list = f.choices;  // '|' would split a Markdown table cell
     for (std::size_t i = list.find('|'); i != std::string::npos; i = list.find('|', i))
       list.replace(i, 1, ", ");

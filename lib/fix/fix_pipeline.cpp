@@ -31,6 +31,8 @@ void FixPipeline::Slot::merge(const Slot& o) {
   n_frames += o.n_frames;
   ne += o.ne;
   cov_middle += o.cov_middle;
+  g_sum += o.g_sum;
+  reading_sum += o.reading_sum;
   weighted += o.weighted;
   reduced += o.reduced;
   q_scaled += o.q_scaled;  // a sum bounds the larger of the two (both positive semi-definite)
@@ -40,6 +42,8 @@ void FixPipeline::Slot::merge(const Slot& o) {
 
 Status FixPipeline::configure(const PipelineConfig& config) {
   if (!noise_valid(config.noise)) return Status::kInvalidInput;
+  if (config.calibration_cov.present && calibration_cov_valid(config.calibration_cov.p) != Status::kOk)
+    return Status::kInvalidInput;
   if (!astro::body_id_valid(static_cast<std::uint8_t>(config.body))) return Status::kInvalidInput;
   astro::Atmosphere atmosphere = config.atmosphere;
   if (!astro::atmosphere_on_body(astro::body(config.body), atmosphere)) return Status::kInvalidInput;
@@ -145,6 +149,7 @@ FrameOutcome FixPipeline::start_frame(const astro::UtcTime& stamped, const Incli
     return out;
   }
   rows_.g_s = config_.c_sa * g_a_;
+  reading_ = r;
   astro::UtcTime t_eval;
   // Everything time dependent at stamped + dt (docs/conventions.md).
   if (astro::utc_plus_seconds(stamped, config_.dt_s, t_eval, leaps(config_)) != Status::kOk ||
@@ -292,6 +297,8 @@ void FixPipeline::fill_slot(Slot& slot, RowMask use, const FrameOutcome& outcome
   slot.n_frames = 1;
   slot.n_excluded = outcome.n_excluded;
   slot.cov_middle = cov.middle(config_.noise);
+  slot.g_sum = cov.g_k;
+  slot.reading_sum = Vec3(reading_.x_rad, reading_.y_rad, reading_.temp_c);
   // Less the frame's inclinometer block R = D + S_S Q S_S^T (Woodbury, Q singular allowed):
   // R^-1 = D^-1 - D^-1 S_S M S_S^T D^-1 with M = Q (I + C Q)^-1, C = S_S^T D^-1 S_S.
   const double var_g = config_.noise.sigma_incl_rad * config_.noise.sigma_incl_rad;
@@ -361,6 +368,19 @@ bool FixPipeline::test_pool(Fix& fix, int& skip) {
   return true;
 }
 
+// The calibration's error is common to the pool's frames: one J_c P_c J_c^T at the pool's mean
+// reading (the frames of a pool share an orientation).
+Mat3 FixPipeline::calibration_term(const Slot& total, const GravitySolution& solution) const {
+  if (!config_.calibration_cov.present || total.n_frames < 1) return Mat3::Zero();
+  CalibrationGeometry geo;
+  const Vec3 mean = total.reading_sum / total.n_frames;
+  geo.mean_reading = InclinometerReading{mean.x(), mean.y(), mean.z()};
+  geo.g_sum = total.g_sum;
+  geo.c_sa = config_.c_sa;
+  geo.rotation_rate_rad_per_s = astro::body(config_.body).rotation_rate_rad_per_s;
+  return calibration_gravity_covariance(geo, config_.incl, solution, config_.calibration_cov);
+}
+
 void FixPipeline::to_geodetic(Fix& fix) const {
   const GeoAngles astronomic = lat_lon_from_gravity_f(fix.g_f);
   const double lat = astronomic.lat_rad - config_.xi_rad;
@@ -410,7 +430,8 @@ Fix FixPipeline::solve_pool() {
   }
   fix.g_f = sol.g_f;
   fix.condition = sol.condition;
-  fix.cov = project_covariance(gravity_covariance(total.cov_middle, sol, config_.noise), sol.g_f, surface());
+  const Mat3 p_g = gravity_covariance(total.cov_middle, sol, config_.noise) + calibration_term(total, sol);
+  fix.cov = project_covariance(p_g, sol.g_f, surface());
   fix.rms_residual_rad =
       std::sqrt(std::fmax(0.0, var_weight_ * total.weighted.cost(sol.g_f)) / fix.n_stars);
   // The weights of the sums are 1 / (sigma_s^2 (1 - gamma^2)): sigma_s^2 w e^2 is the squared

@@ -8,7 +8,7 @@
 //   per frame: stuck/duplicate refusal, the chi-square test and exclusion, then the frame's sums
 //   (normal equations, covariance terms, test terms: all 3 x 3) added to the pool;
 //   per pool: the test across frames (inclinometer blocks), the solve (eq. 25 or 17-22), the
-//   covariance (eq. 46-52 plus the floor), the protection level, astronomic -> geodetic
+//   covariance (eq. 46-52 plus the floor and the calibration's own, calibration_covariance.hpp), the protection level, astronomic -> geodetic
 //   (phi = Phi - xi, lambda = Lambda - eta / cos phi), the latitude bias dphi, the pole fold,
 //   and on a body that reports planetocentric latitudes (Mars, the Moon: docs/bodies.md) the
 //   planetocentric latitude of the observer at h_m.
@@ -19,6 +19,7 @@
 
 #include "astro/apparent_place.hpp"
 #include "astro/refraction.hpp"
+#include "core/calibration_covariance.hpp"
 #include "core/covariance.hpp"
 #include "core/elevation_solver.hpp"
 #include "core/inclinometer_model.hpp"
@@ -36,6 +37,9 @@ struct InclinometerChecks {
 
 struct PipelineConfig {
   InclinometerCalibration incl;
+  // Covariance of the calibration in use (incl, dt_s, dphi_rad): J_c P_c J_c^T joins every
+  // fix's covariance, once per pool (docs/calibration.md, "Calibration uncertainty in fixes").
+  CalibrationCovariance calibration_cov;
   Mat3 c_sa = Mat3::Identity();
   NoiseModel noise;
   astro::EarthOrientationParams eop;
@@ -142,6 +146,8 @@ class FixPipeline {
     int n_frames = 0;
     NormalEquations ne;         // unweighted: the solve
     Mat3 cov_middle = Mat3::Zero();  // eq. 46's middle term (FrameCovarianceSums::middle)
+    Mat3 g_sum = Mat3::Zero();       // sum of the frames' G_k: the calibration term
+    Vec3 reading_sum = Vec3::Zero(); // sum of the frames' raw theta_x, theta_y, temperature
     CenteredSums weighted;      // sum w s s^T etc.: the RMS residual
     CenteredSums reduced;       // the same less the inclinometer block: the pool test
     Mat3 q_scaled = Mat3::Zero();  // the fault bound (integrity.hpp)
@@ -157,6 +163,7 @@ class FixPipeline {
   void recentre_observer();
   void fill_slot(Slot& slot, RowMask use, const FrameOutcome& outcome, int pool_frames);
   Slot pool_total(int skip) const;
+  Mat3 calibration_term(const Slot& total, const GravitySolution& solution) const;
   bool test_pool(Fix& fix, int& skip);
   const Ellipsoid& surface() const { return astro::body(config_.body).surface; }
 
@@ -181,6 +188,7 @@ class FixPipeline {
   // The frame being built.
   astro::UtcTime frame_t_{};
   Vec3 g_a_ = Vec3::Zero();
+  InclinometerReading reading_{};
   FrameRows rows_;
   std::array<astro::StarPlace, kMaxRowsPerFrame> places_{};
   std::array<std::uint32_t, kMaxRowsPerFrame> ids_{};

@@ -28,6 +28,18 @@ add_test(NAME calib.plot_observability
           ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(calib.plot_observability PROPERTIES LABELS slow TIMEOUT 120)
 
+# Fixes made with a fitted calibration: sigma_geo with the calibration term against their
+# scatter over campaigns (docs/calibration.md, "Calibration uncertainty in fixes").
+add_library(dss_calcov_study_lib STATIC calibration_cov_study.cpp)
+target_link_libraries(dss_calcov_study_lib PUBLIC dss_calib_testing dss_fix dss_sim_scene PRIVATE dss_warnings)
+add_executable(dss_calcov_study calibration_cov_study_main.cpp)
+target_link_libraries(dss_calcov_study PRIVATE dss_calcov_study_lib dss_warnings)
+add_executable(dss_calcov_tests test_calibration_cov.cpp)
+target_link_libraries(dss_calcov_tests PRIVATE dss_calcov_study_lib GTest::gtest_main dss_warnings)
+gtest_discover_tests(dss_calcov_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+add_test(NAME calib.calcov_ratio COMMAND dss_calcov_study --campaigns 100 --frames 2 --check)
+set_tests_properties(calib.calcov_ratio PROPERTIES LABELS unit TIMEOUT 120)
+
 # Table 5 on simulated campaigns (unmodelled inclinometer non-linearity, hold-out judged).
 add_executable(dss_calib_table5 table5_experiment.cpp)
 target_link_libraries(dss_calib_table5 PRIVATE dss_calib_testing dss_warnings)
