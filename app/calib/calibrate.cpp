@@ -455,7 +455,7 @@ void fill_calibration_cov(const Eigen::MatrixXd& cov_scaled, const std::vector<i
                           const HeldResponse* held, const std::vector<int>& held_cols,
                           CalibrationResult& r) {
   r.calibration_cov.setZero();
-  const auto at = [&](int a, int b, double v) { r.calibration_cov(a, b) = v * column_scale(a) * column_scale(b); };
+  const auto at = [&](int a, int b, double v) { r.calibration_cov(a, b) = v * (column_scale(a) * column_scale(b)); };
   for (std::size_t a = 0; a < cols.size(); ++a)
     for (std::size_t b = 0; b < cols.size(); ++b)
       if (cols[a] < kNumParams && cols[b] < kNumParams)
@@ -471,6 +471,7 @@ void fill_calibration_cov(const Eigen::MatrixXd& cov_scaled, const std::vector<i
       at(held_cols[h], cols[a], c);
     }
   }
+  r.calibration_cov = (0.5 * (r.calibration_cov + r.calibration_cov.transpose())).eval();  // exactly
 }
 
 Eigen::Matrix2d site_ne_m2(const Eigen::Matrix2d& cov_ll, const CalSite& site, const Ellipsoid& e) {

@@ -1,6 +1,5 @@
 #include "core/calibration_covariance.hpp"
 
-#include <Eigen/Cholesky>
 #include <cmath>
 
 #include "core/covariance.hpp"
@@ -29,6 +28,31 @@ double* field(InclinometerCalibration& c, int column) {
   }
 }
 
+// Cholesky of a symmetric matrix with unit-size diagonal (a correlation matrix), allowing zero
+// pivots: positive semi-definite when no pivot falls below -kCovTolerance and a zero pivot's
+// column below it is zero too (as it must be for a semi-definite matrix). Loops, no temporaries.
+bool semi_definite(const CalibrationCovMatrix& a) {
+  CalibrationCovMatrix l = CalibrationCovMatrix::Zero();
+  constexpr double kPivot = 1e-12;  // a pivot this small is zero (correlation units)
+  for (int k = 0; k < kCalibrationParams; ++k) {
+    double d = a(k, k);
+    for (int j = 0; j < k; ++j) d -= l(k, j) * l(k, j);
+    if (d < -kCovTolerance) return false;
+    const bool zero = d <= kPivot;
+    for (int i = k + 1; i < kCalibrationParams; ++i) {
+      double v = a(i, k);
+      for (int j = 0; j < k; ++j) v -= l(i, j) * l(k, j);
+      if (zero) {
+        if (std::fabs(v) > 1e-6) return false;  // a dependent direction must carry no covariance
+      } else {
+        l(i, k) = v / std::sqrt(d);
+      }
+    }
+    l(k, k) = zero ? 0.0 : std::sqrt(d);
+  }
+  return true;
+}
+
 }  // namespace
 
 Status calibration_cov_valid(const CalibrationCovMatrix& p) {
@@ -48,10 +72,7 @@ Status calibration_cov_valid(const CalibrationCovMatrix& p) {
     }
   }
   const CalibrationCovMatrix corr = inv_sd.asDiagonal() * p * inv_sd.asDiagonal();
-  const Eigen::LDLT<CalibrationCovMatrix> ldlt(0.5 * (corr + corr.transpose()));
-  if (ldlt.info() != Eigen::Success) return Status::kInvalidInput;
-  if ((ldlt.vectorD().array() < -kCovTolerance).any()) return Status::kInvalidInput;
-  return Status::kOk;
+  return semi_definite(0.5 * (corr + corr.transpose())) ? Status::kOk : Status::kInvalidInput;
 }
 
 Status inclinometer_jacobian(const InclinometerReading& reading, const InclinometerCalibration& cal,
@@ -76,7 +97,9 @@ Status calibration_jacobian(const CalibrationGeometry& geo, const InclinometerCa
                             const GravitySolution& solution, CalibrationJacobian& out) {
   CalibrationJacobian j_a;
   if (inclinometer_jacobian(geo.mean_reading, cal, j_a) != Status::kOk) return Status::kInvalidInput;
-  out = solve_sensitivity(solution) * geo.g_sum * geo.c_sa * j_a;
+  // lazyProduct: coefficient loops, never Eigen's blocked product (which may allocate).
+  const Mat3 k_g = solve_sensitivity(solution) * geo.g_sum * geo.c_sa;
+  out = k_g.lazyProduct(j_a);
   const Vec3& g = solution.g_f;
   out.col(kCalDt) = -geo.rotation_rate_rad_per_s * Vec3::UnitZ().cross(g);
   const GeoAngles ll = lat_lon_from_gravity_f(g);
@@ -88,7 +111,8 @@ Mat3 calibration_gravity_covariance(const CalibrationGeometry& geo, const Inclin
                                     const GravitySolution& solution, const CalibrationCovariance& cov) {
   CalibrationJacobian j;
   if (!cov.present || calibration_jacobian(geo, cal, solution, j) != Status::kOk) return Mat3::Zero();
-  return j * cov.p * j.transpose();
+  const CalibrationJacobian jp = j.lazyProduct(cov.p);
+  return jp.lazyProduct(j.transpose());
 }
 
 }  // namespace dss

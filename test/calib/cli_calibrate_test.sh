@@ -51,6 +51,37 @@ print(f"strapdown: 14 parameters within 3 sigma, sigma_T {after['sigma_T_m']:.0f
       f"{after['predicted_sigma_T_m']:.0f} m predicted")
 PY
 
+# calibration_cov: the 14 x 14 in the flight code's order, symmetric; the result read as a
+# configuration by dss solve widens every pooled fix's sigma_geo (the calibration term), and
+# the same configuration without it gives the noise-only figure.
+"$py" - "$work/strap.json" "$work/strap_nocov.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+c = r["calibration_cov"]
+assert c["names"] == ["r_x1", "r_x2", "r_x3", "r_y1", "r_y2", "r_y3", "dt_s", "dphi_rad", "S_x", "S_y",
+                      "K_S_x", "K_S_y", "K_Z_x", "K_Z_y"], c["names"]
+m = c["matrix"]
+assert len(m) == 14 and all(len(row) == 14 for row in m)
+assert all(m[i][j] == m[j][i] for i in range(14) for j in range(14))
+assert abs(m[6][6] ** 0.5 - r["sigma"]["dt_s"]) < 1e-9 * r["sigma"]["dt_s"]
+del r["calibration_cov"]
+json.dump(r, open(sys.argv[2], "w"))
+PY
+"$dss" solve --config "$work/strap.json" --log "$work/strap.jsonl" --per-orientation > "$work/fix_cov.jsonl" 2> /dev/null
+"$dss" solve --config "$work/strap_nocov.json" --log "$work/strap.jsonl" --per-orientation > "$work/fix_nocov.jsonl" 2> /dev/null
+"$py" - "$work/fix_cov.jsonl" "$work/fix_nocov.jsonl" <<'PY'
+import json, sys
+a = [json.loads(l) for l in open(sys.argv[1])]
+b = [json.loads(l) for l in open(sys.argv[2])]
+assert len(a) == len(b) == 20, (len(a), len(b))
+assert all(x["valid"] and y["valid"] for x, y in zip(a, b))
+assert all(x["lat_deg"] == y["lat_deg"] for x, y in zip(a, b))
+assert all(x["sigma_geo_m"] > y["sigma_geo_m"] for x, y in zip(a, b))
+mean = lambda v: sum(v) / len(v)
+print(f"dss solve with calibration_cov: mean sigma_geo {mean([x['sigma_geo_m'] for x in a]):.1f} m, "
+      f"without {mean([y['sigma_geo_m'] for y in b]):.1f} m")
+PY
+
 "$synth" --log --articulate --frames 20 --seed 4 "$work/art.jsonl" "$work/cfg.json"
 "$dss" calibrate --config "$work/cfg.json" --log "$work/art.jsonl" --site "$site" \
   > "$work/art.json" 2> "$work/art.err"
@@ -59,6 +90,9 @@ import json, sys
 r = json.load(open(sys.argv[1]))
 want = {"S_x", "S_y", "K_S_x", "K_S_y", "r_x2", "r_y1", "r_x3", "r_y3"}
 assert set(r["unobservable"]) == want, r["unobservable"]
+# The flagged parameters are held (at variance 0: no prior) in calibration_cov.
+cov = r["calibration_cov"]["matrix"]
+assert cov[8][8] == 0 and cov[10][10] == 0 and cov[0][0] > 0, (cov[8][8], cov[0][0])
 print("articulate: flagged", " ".join(sorted(r["unobservable"])))
 PY
 "$py" "$src/scripts/plot-observability" "$work/art.json" -o "$work/art.png"

@@ -3,6 +3,7 @@
 // share), the validity checks of a calibration covariance, and dss calibrate's calibration_cov.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "astro/apparent_place.hpp"
@@ -186,8 +187,10 @@ TEST(CalibrationCovariance, CalibrateWritesTheFullCovarianceWithHeldPriors) {
   ASSERT_EQ(r.svd.params.size(), 12u);
   for (std::size_t a = 0; a < 12; ++a)
     for (std::size_t b = 0; b < 12; ++b)
-      EXPECT_EQ(r.calibration_cov(r.svd.params[a], r.svd.params[b]),
-                r.covariance(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)));
+      EXPECT_NEAR(r.calibration_cov(r.svd.params[a], r.svd.params[b]),
+                  r.covariance(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)),
+                  1e-12 * std::sqrt(r.covariance(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(a)) *
+                                    r.covariance(static_cast<Eigen::Index>(b), static_cast<Eigen::Index>(b))));
   // dt moves the fitted r_x3, r_y3 (a turn about the vertical looks like a clock error to
   // tilted frames): its cross-terms are not zero.
   EXPECT_NE(r.calibration_cov(calib::kRx3, calib::kDt), 0.0);

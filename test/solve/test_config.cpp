@@ -1,5 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+#include <string>
+
 #include "host/config.hpp"
 
 using namespace dss;
@@ -108,4 +112,87 @@ TEST(Config, CalibrationOutsideTheFirmwareRangesIsRefusedWithTheFieldNamed) {
   }
   Config cfg;  // the limits themselves are inside
   EXPECT_TRUE(parse_config(R"({"calibration": {"T_cal_c": 85, "dt_s": -60, "S": [0.5, 1.5]}})", cfg).ok);
+}
+
+namespace {
+
+// A "calibration_cov" object as dss calibrate writes it, with `matrix` given row by row.
+std::string cov_config(const dss::CalibrationCovMatrix& m, const std::string& names_override = "") {
+  std::string names = "[";
+  for (int i = 0; i < dss::kCalibrationParams; ++i)
+    names += (i ? ",\"" : "\"") + std::string(dss::kCalibrationParamNames[static_cast<std::size_t>(i)]) + "\"";
+  names += "]";
+  std::string rows = "[";
+  char buf[40];
+  for (int r = 0; r < dss::kCalibrationParams; ++r) {
+    rows += r ? ",[" : "[";
+    for (int k = 0; k < dss::kCalibrationParams; ++k) {
+      std::snprintf(buf, sizeof buf, "%s%.17g", k ? "," : "", m(r, k));
+      rows += buf;
+    }
+    rows += "]";
+  }
+  rows += "]";
+  return "{\"calibration_cov\": {\"names\": " + (names_override.empty() ? names : names_override) +
+         ", \"matrix\": " + rows + "}}";
+}
+
+dss::CalibrationCovMatrix short_campaign_cov() {
+  dss::CalibrationCovMatrix m = dss::CalibrationCovMatrix::Zero();
+  for (int i = 0; i < dss::kCalibrationParams; ++i) m(i, i) = 1e-11;
+  m(dss::kCalDt, dss::kCalDt) = 0.0025;        // (0.05 s)^2
+  m(dss::kCalRx3, dss::kCalDt) = m(dss::kCalDt, dss::kCalRx3) = 0.5 * std::sqrt(1e-11 * 0.0025);
+  m(dss::kCalSx, dss::kCalSx) = 1e-8;
+  return m;
+}
+
+}  // namespace
+
+TEST(Config, CalibrationCovarianceIsReadAndReachesThePipeline) {
+  Config c;
+  const auto r = parse_config(cov_config(short_campaign_cov()), c);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_TRUE(r.warnings.empty());
+  ASSERT_TRUE(c.calibration_cov.present);
+  EXPECT_EQ(c.calibration_cov.p, short_campaign_cov());
+  Config none;
+  ASSERT_TRUE(parse_config("{}", none).ok);
+  EXPECT_FALSE(none.calibration_cov.present);
+}
+
+TEST(Config, CalibrationCovarianceThatIsNoCovarianceIsRefusedWithTheReason) {
+  Config c;
+  auto error_of = [&](const std::string& text) {
+    const auto r = parse_config(text, c);
+    EXPECT_FALSE(r.ok);
+    EXPECT_FALSE(c.calibration_cov.present);
+    return r.error;
+  };
+  dss::CalibrationCovMatrix asym = short_campaign_cov();
+  asym(dss::kCalRx3, dss::kCalDt) *= 1.5;
+  EXPECT_NE(error_of(cov_config(asym)).find("not symmetric: (r_x3, dt_s)"), std::string::npos);
+  dss::CalibrationCovMatrix indef = short_campaign_cov();
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      if (a != b) indef(a, b) = -0.6e-11;
+  EXPECT_NE(error_of(cov_config(indef)).find("not positive semi-definite"), std::string::npos);
+  // dphi's variance in arcsec^2 instead of rad^2: beyond the firmware's range, the units named.
+  dss::CalibrationCovMatrix arcsec = short_campaign_cov();
+  arcsec(dss::kCalDphi, dss::kCalDphi) = 1.0;
+  const std::string units = error_of(cov_config(arcsec));
+  EXPECT_NE(units.find("variance of dphi_rad"), std::string::npos) << units;
+  EXPECT_NE(units.find("check the units"), std::string::npos);
+  dss::CalibrationCovMatrix neg = short_campaign_cov();
+  neg(dss::kCalSy, dss::kCalSy) = -1e-12;
+  EXPECT_NE(error_of(cov_config(neg)).find("variance of S_y"), std::string::npos);
+  // Names out of order, a short matrix, a missing matrix: the field is named.
+  EXPECT_NE(error_of(cov_config(short_campaign_cov(), "[\"r_x1\"]")).find("calibration_cov.names must be"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"calibration_cov": {"names": [], "matrix": [[1]]}})").find("calibration_cov"),
+            std::string::npos);
+  std::string no_matrix = cov_config(short_campaign_cov());
+  no_matrix = no_matrix.substr(0, no_matrix.find(", \"matrix\"")) + "}}";
+  EXPECT_NE(error_of(no_matrix).find("needs \"matrix\""), std::string::npos);
+  EXPECT_NE(error_of(R"({"calibration_cov": {"matrix": [[1]], "extra": 1}})").find("unknown key"),
+            std::string::npos);
 }
