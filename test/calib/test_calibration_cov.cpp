@@ -122,7 +122,9 @@ TEST(CalibrationCovariance, FixTermMatchesThePipelineResolvedWithMovedParameters
   fix::PipelineConfig with = pc;
   with.calibration_cov.present = true;
   with.calibration_cov.p = cov;
+  Eigen::internal::set_is_malloc_allowed(false);  // the flight path allocates nothing (Eigen)
   const fix::Fix f = solve(with, p);
+  Eigen::internal::set_is_malloc_allowed(true);
   ASSERT_TRUE(f.valid);
   const Mat2 added = f.cov.cov_north_east_m2 - base.cov.cov_north_east_m2;
   const Mat2 expected = j * cov * j.transpose();
