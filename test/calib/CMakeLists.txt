@@ -38,7 +38,7 @@ add_executable(dss_calcov_tests test_calibration_cov.cpp)
 target_link_libraries(dss_calcov_tests PRIVATE dss_calcov_study_lib GTest::gtest_main dss_warnings)
 gtest_discover_tests(dss_calcov_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 add_test(NAME calib.calcov_ratio COMMAND dss_calcov_study --campaigns 100 --frames 2 --check)
-set_tests_properties(calib.calcov_ratio PROPERTIES LABELS unit TIMEOUT 120)
+set_tests_properties(calib.calcov_ratio PROPERTIES LABELS slow TIMEOUT 120)
 
 # Table 5 on simulated campaigns (unmodelled inclinometer non-linearity, hold-out judged).
 add_executable(dss_calib_table5 table5_experiment.cpp)
