@@ -119,6 +119,10 @@ int run_upload_calibration(int argc, char** argv) {
     std::fprintf(stderr, "dss upload-calibration: %s: %s\n", file.c_str(), pr.error.c_str());
     return 1;
   }
+  if (config.calibration_cov.present)
+    std::fprintf(stderr, "dss upload-calibration: %s: calibration_cov is not sent: the firmware has no "
+                         "settings group for it yet (docs/calibration.md, \"Calibration uncertainty in "
+                         "fixes\"); its fixes count sensor noise only\n", file.c_str());
   protocol::CalibrationSettings cal = host::calibration_settings(config);
   std::uint8_t payload[256];
   const std::size_t n = protocol::encode_group(cal, payload, sizeof payload);
