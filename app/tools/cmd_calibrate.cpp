@@ -22,6 +22,8 @@
 #include "calib/report.hpp"
 #include "calib/result_json.hpp"
 #include "host/config.hpp"
+#include "tools/body_options.hpp"
+#include "tools/calibrate_site.hpp"
 #include "tools/output_file.hpp"
 #include "tools/shared_options.hpp"
 #include "tools/subcommands.hpp"
@@ -101,54 +103,11 @@ void print_log_stats(const calib::LogCampaignStats& stats, const host::Config& c
   }
 }
 
-calib::CalSite geodetic_site(const calib::CalSite& astronomic, const host::Config& cfg) {
-  calib::CalSite g = astronomic;
-  g.lat_rad = astronomic.lat_rad - cfg.xi_arcsec * kRadPerArcsec;
-  g.lon_rad = astronomic.lon_rad - cfg.eta_arcsec * kRadPerArcsec / std::cos(g.lat_rad);
-  return g;
-}
-
-// The campaign of the log text at one (geodetic) site: the apparent places and refraction are
-// reduced there.
-bool campaign_at(const std::string& log_text, const host::Config& cfg, const calib::CalSite& site,
-                 calib::Campaign& campaign, calib::LogCampaignStats& stats, std::string& error) {
-  std::istringstream log(log_text);
-  stats = calib::LogCampaignStats{};
-  calib::LogCampaignOptions options;
-  options.body = cfg.body_id;  // docs/bodies.md: orientation, surface and air of the site's body
-  return calib::campaign_from_log(log, cfg, site, options, campaign, stats, error);
-}
-
-// Without a known site: the log reduced at a provisional site, a starting site from the median
-// of the per-frame fixes, the log reduced again there, the fit, and once more at the fitted site
-// (so the reduction's site-dependent terms, refraction and diurnal aberration, are the fit's).
-bool calibrate_free_site(const std::string& log_text, const host::Config& cfg, double h_m,
-                         const calib::CalibrationParams& start,
-                         const calib::CalibrationOptions& options, calib::Campaign& campaign,
-                         calib::LogCampaignStats& stats, calib::CalibrationResult& result,
-                         std::string& error) {
-  calib::CalSite site{defaults::kSiteLatDeg * kRadPerDeg, defaults::kSiteLonDeg * kRadPerDeg, h_m};
-  if (!campaign_at(log_text, cfg, site, campaign, stats, error)) return false;
-  calib::CalSite estimate;
-  if (!calib::estimate_site(campaign, start, estimate)) {
-    error = "no frame gives a fix with the configured calibration: no starting site";
-    return false;
-  }
-  site = geodetic_site(estimate, cfg);
-  std::fprintf(stderr, "dss calibrate: no site given: starting at %.6f, %.6f (median of the fixes)\n",
-               site.lat_rad * kDegPerRad, site.lon_rad * kDegPerRad);
-  for (int round = 0; round < 2; ++round) {
-    if (!campaign_at(log_text, cfg, site, campaign, stats, error)) return false;
-    if (!calib::calibrate(campaign, start, options, result, error)) return false;
-    site = geodetic_site(result.site, cfg);
-  }
-  return true;
-}
-
 }  // namespace
 
 int run_calibrate(int argc, char** argv) {
-  CLI::App app{"Fit the calibration (paper Table 1) at a known site from an observation log.\n"
+  CLI::App app{"Fit the calibration (paper Table 1) from an observation log, at a known site or "
+               "without one, on the Earth, Mars or the Moon.\n"
                "Parameters: r_x1 r_x2 r_x3 r_y1 r_y2 r_y3 dt_s dphi_rad S_x S_y K_S_x K_S_y K_Z_x "
                "K_Z_y (groups: r_x r_y S K_S K_Z)."};
   app.name("dss calibrate");
@@ -158,7 +117,7 @@ int run_calibrate(int argc, char** argv) {
       ->required();
   app.add_option("--log", log_path, "observation log (JSON Lines)")->required();
   // A calibration site is surveyed truth: all three coordinates, none defaulted. Without one the
-  // site is fitted (its height from --h-m or the default).
+  // site is fitted (its height from --h-m, else the configuration's "height_m", else 0).
   SiteOptions site_options(app, SiteHeight::kRequired, SiteNeed::kOptional);
   add_body_option(app, body, kBodiesWithModels);
   auto* fit_opt = app.add_option("--fit", fit_list, "comma-separated parameters to fit (default all)");
@@ -186,7 +145,8 @@ int run_calibrate(int argc, char** argv) {
   app.footer(
       "Without --site (or --lat-deg/--lon-deg) the site's latitude and longitude are fitted with "
       "the orientation-dependent parameters, dt_s and dphi_rad are held (they only move the "
-      "whole site) and \"site\" is written; sigma_T is then undefined. "
+      "whole site) and \"site\" is written (on Mars and the Moon planetocentric, as --site takes "
+      "it; docs/bodies.md); sigma_T is then undefined. "
       "Parameters the data cannot observe are held at the configuration's value and listed in "
       "\"held\". A parameter still on the bound of its validity box makes the result "
       "\"usable\": false and the exit status 1 unless --allow-partial; dss upload-calibration "
@@ -237,21 +197,15 @@ int run_calibrate(int argc, char** argv) {
   std::ostringstream log_buffer;
   log_buffer << log.rdbuf();
   const std::string log_text = log_buffer.str();
-  // --body, else the configuration's "body"; a --body that contradicts the file is refused.
-  if (app.count("--body") > 0) {
-    astro::BodyId cli_body = astro::BodyId::kEarth;
-    astro::body_from_name(body, cli_body);
-    if (config.body_in_file && cli_body != config.body_id) {
-      std::fprintf(stderr, "dss calibrate: --body %s contradicts the configuration's \"body\": \"%s\"\n",
-                   body.c_str(), config.body.c_str());
-      return kExitUsage;
-    }
-    config.body_id = cli_body;
-    config.body = body;
-  }
-  if (config.body_id != astro::BodyId::kEarth && !site_options.given()) {
-    std::fprintf(stderr, "dss calibrate: off the Earth the site is not fitted: give the surveyed site (--site)\n");
+  // --body, else the configuration's "body" (a --body that contradicts the file is refused); the
+  // file's "height_m" when no height is on the command line.
+  if (!resolve_body_and_height(config, app.count("--body") > 0 ? &body : nullptr,
+                               site_options.height_given(), site.h_m, "dss calibrate"))
     return kExitUsage;
+  SiteReduction reduction;
+  if (!reduction.init(config, log_text, error)) {
+    std::fprintf(stderr, "dss calibrate: %s\n", error.c_str());
+    return kExitRejected;
   }
   const calib::CalibrationParams start =
       calib::CalibrationParams::from_inclinometer(config.incl, config.dt_s, config.dphi_rad);
@@ -265,8 +219,8 @@ int run_calibrate(int argc, char** argv) {
   calib::LogCampaignStats stats;
   calib::CalibrationResult result;
   const bool fitted = options.fit_site
-      ? calibrate_free_site(log_text, config, site.h_m, start, options, campaign, stats, result, error)
-      : campaign_at(log_text, config, site, campaign, stats, error) &&
+      ? reduction.calibrate_free_site(site.h_m, start, options, campaign, stats, result, error)
+      : reduction.campaign_at(site, campaign, stats, error) &&
             calib::calibrate(campaign, start, options, result, error);
   print_log_stats(stats, config);
   if (!fitted) {
@@ -274,6 +228,7 @@ int run_calibrate(int argc, char** argv) {
     return 1;
   }
   const std::vector<std::string> held = hold_unobservable(campaign, start, options, result);
+  reduction.add_plumb_line_sigma(result);
   const std::vector<std::string> at_bound = params_at_bound(result);
   if (!dump_path.empty()) {
     OutputFile dump(dump_path);
@@ -295,11 +250,7 @@ int run_calibrate(int argc, char** argv) {
     std::fprintf(stderr, "dss calibrate: report written to %s\n", report_path.c_str());
   }
   nlohmann::ordered_json out = calib::result_to_json(result);
-  if (result.site_fitted) {
-    const calib::CalSite g = geodetic_site(result.site, config);
-    out["site"]["lat_deg"] = g.lat_rad * kDegPerRad;  // geodetic: the deflection taken off
-    out["site"]["lon_deg"] = g.lon_rad * kDegPerRad;
-  }
+  if (result.site_fitted) reduction.write_site(result, out);
   std::vector<std::string> all_held = result.held_unobservable;
   all_held.insert(all_held.end(), held.begin(), held.end());
   out["held"] = all_held;

@@ -6,7 +6,8 @@ add_executable(dss_calib_tests
   test_residual_model.cpp
   test_parameters.cpp
   test_calibrate.cpp
-  test_result_json.cpp)
+  test_result_json.cpp
+  test_campaign_bodies.cpp)
 target_link_libraries(dss_calib_tests PRIVATE dss_calib_testing dss_astro GTest::gtest_main dss_warnings)
 gtest_discover_tests(dss_calib_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
@@ -64,3 +65,9 @@ endif()
 add_test(NAME calib.simulate_campaigns
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_simulate_campaign_test.sh $<TARGET_FILE:dss>)
 set_tests_properties(calib.simulate_campaigns PROPERTIES LABELS slow TIMEOUT 300)
+
+# dss calibrate on Mars and the Moon without a known site: the free-site fit's fixes at new
+# orientations agree with each other as well as a known-site calibration's (about 2 s).
+add_test(NAME calib.free_site_bodies
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/free-site-bodies --check --dss $<TARGET_FILE:dss>)
+set_tests_properties(calib.free_site_bodies PROPERTIES LABELS slow TIMEOUT 60)
