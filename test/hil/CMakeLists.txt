@@ -28,7 +28,12 @@ if(DSS_QEMU_SYSTEM_ARM AND EXISTS ${DSS_TEST_PYTHON} AND TARGET dss)
   add_test(NAME hil.qemu_record_replays_exactly
     COMMAND ${DSS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/qemu_clock_test.py $<TARGET_FILE:dss> replay)
   set_tests_properties(hil.qemu_outcome_ignores_load hil.qemu_record_replays_exactly PROPERTIES
-    TIMEOUT 120 LABELS "firmware;hil" PASS_REGULAR_EXPRESSION "qemu clock \\([a-z]+\\): passed")
+    LABELS "firmware;hil" PASS_REGULAR_EXPRESSION "qemu clock \\([a-z]+\\): passed")
+  set_tests_properties(hil.qemu_outcome_ignores_load PROPERTIES TIMEOUT 120)
+  # Record mode is the exception: QEMU 7.2 hands recorded chardev input to the UART only when
+  # the vCPU next accounts time, so a starved recording runs for minutes (docs/faults.md). It
+  # runs alone; replaying it is exact whatever the load.
+  set_tests_properties(hil.qemu_record_replays_exactly PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE)
 endif()
 
 # The host build in lockstep with the emulators (docs/hil.md): a pure function of its seed, so

@@ -54,8 +54,8 @@ def load(dss):
 def replay(dss):
     with tempfile.TemporaryDirectory() as d:
         log, rec, rep = (os.path.join(d, n) for n in ("run.rr", "record.raw", "replay.raw"))
-        hil(dss, 1, "--qemu-record", log, "--raw", rec)
-        hil(dss, 1, "--qemu-replay", log, "--raw", rep)
+        hil(dss, 1, "--qemu-record", log, "--raw", rec, timeout=180)
+        hil(dss, 1, "--qemu-replay", log, "--raw", rep, timeout=180)
         a, b = open(rec, "rb").read(), open(rep, "rb").read()
         # Both runs stop after their first fix; QEMU may have sent a few bytes more by then.
         n = min(len(a), len(b))
