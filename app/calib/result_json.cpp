@@ -61,19 +61,28 @@ ordered_json metrics_to_json(const MetricsSummary& m) {
   return j;
 }
 
+// A matrix as a JSON array of its rows.
+template <class Matrix>
+ordered_json rows_of(const Matrix& m) {
+  ordered_json rows = ordered_json::array();
+  for (Eigen::Index a = 0; a < m.rows(); ++a) {
+    ordered_json row = ordered_json::array();
+    for (Eigen::Index b = 0; b < m.cols(); ++b) row.push_back(m(a, b));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 ordered_json calibration_cov_to_json(const CalibrationResult& r) {
   ordered_json j;
-  ordered_json names = ordered_json::array(), units = ordered_json::array(), matrix = ordered_json::array();
+  ordered_json names = ordered_json::array(), units = ordered_json::array();
   for (int a = 0; a < kNumParams; ++a) {
     names.push_back(kParamNames[static_cast<std::size_t>(a)]);
     units.push_back(kParamUnits[static_cast<std::size_t>(a)]);
-    ordered_json row = ordered_json::array();
-    for (int b = 0; b < kNumParams; ++b) row.push_back(r.calibration_cov(a, b));
-    matrix.push_back(row);
   }
   j["names"] = names;
   j["units"] = units;
-  j["matrix"] = matrix;
+  j["matrix"] = rows_of(r.calibration_cov);
   return j;
 }
 
@@ -90,15 +99,9 @@ ordered_json result_to_json(const CalibrationResult& r) {
     names.push_back(column_name(p));
     prior.push_back(column_scale(p));
   }
-  ordered_json vt = ordered_json::array();
-  for (Eigen::Index k = 0; k < r.svd.vt.rows(); ++k) {
-    ordered_json row = ordered_json::array();
-    for (Eigen::Index a = 0; a < r.svd.vt.cols(); ++a) row.push_back(r.svd.vt(k, a));
-    vt.push_back(row);
-  }
   j["svd"]["names"] = names;
   j["svd"]["singular_values"] = r.svd.singular_values;
-  j["svd"]["vt"] = vt;
+  j["svd"]["vt"] = rows_of(r.svd.vt);
   j["svd"]["column_scale"] = prior;
 
   ordered_json fit;
@@ -118,22 +121,10 @@ ordered_json result_to_json(const CalibrationResult& r) {
   fit["sigma_sandwich"] = sigma_to_json(r.sigma_sandwich);
   j["fit"] = fit;
 
-  ordered_json corr = ordered_json::array();
-  for (Eigen::Index a = 0; a < r.correlation.rows(); ++a) {
-    ordered_json row = ordered_json::array();
-    for (Eigen::Index b = 0; b < r.correlation.cols(); ++b) row.push_back(r.correlation(a, b));
-    corr.push_back(row);
-  }
   j["correlation"]["names"] = names;
-  j["correlation"]["matrix"] = corr;
-  ordered_json cov = ordered_json::array();
-  for (Eigen::Index a = 0; a < r.covariance.rows(); ++a) {
-    ordered_json row = ordered_json::array();
-    for (Eigen::Index b = 0; b < r.covariance.cols(); ++b) row.push_back(r.covariance(a, b));
-    cov.push_back(row);
-  }
+  j["correlation"]["matrix"] = rows_of(r.correlation);
   j["covariance"]["names"] = names;
-  j["covariance"]["matrix"] = cov;
+  j["covariance"]["matrix"] = rows_of(r.covariance);
   if (r.calibration_cov_error.empty()) j["calibration_cov"] = calibration_cov_to_json(r);
   j["unobservable"] = r.unobservable;
   ordered_json coupled = ordered_json::array();
