@@ -53,7 +53,8 @@ bool GeoidGrid::load(const std::string& path, std::string& error) {
 double GeoidGrid::node(int row, int col) const {
   row = std::clamp(row, 0, rows_ - 1);
   col = ((col % cols_) + cols_) % cols_;
-  return heights_m_[static_cast<std::size_t>(row) * static_cast<std::size_t>(cols_) + static_cast<std::size_t>(col)];
+  const std::size_t index = static_cast<std::size_t>(row) * static_cast<std::size_t>(cols_) + static_cast<std::size_t>(col);
+  return static_cast<double>(heights_m_[index]);
 }
 
 GeoidSample GeoidGrid::node_sample(int row, int col, const Ellipsoid& surface) const {
