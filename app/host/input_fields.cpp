@@ -375,6 +375,21 @@ bool FieldReader::numbers(const json& obj, const std::string& path, const char* 
   return true;
 }
 
+bool FieldReader::square_rows(const InputField& f, const std::string& full, const json& value,
+                              std::size_t n, double* out) {
+  const std::string shape = std::to_string(n) + "x" + std::to_string(n);
+  if (!value.is_array() || value.size() != n) return fail(full, full + " must be a " + shape + " array (rows)");
+  for (std::size_t r = 0; r < n; ++r) {
+    const json& row = value[r];
+    const std::string rp = full + "[" + std::to_string(r) + "]";
+    if (!row.is_array() || row.size() != n)
+      return fail(full, rp + " must be an array of " + std::to_string(n) + " numbers");
+    for (std::size_t k = 0; k < n; ++k)
+      if (!element(f, rp + "[" + std::to_string(k) + "]", row[k], out[r * n + k])) return false;
+  }
+  return true;
+}
+
 bool FieldReader::matrix3(const json& obj, const std::string& path, const char* key,
                           double (&out)[3][3], bool& present) {
   present = false;
@@ -383,14 +398,10 @@ bool FieldReader::matrix3(const json& obj, const std::string& path, const char* 
   if (!f) return false;
   const auto it = obj.find(key);
   if (it == obj.end() || it->is_null()) return true;
-  if (!it->is_array() || it->size() != 3) return fail(full, full + " must be a 3x3 array (rows)");
-  for (std::size_t r = 0; r < 3; ++r) {
-    const json& row = (*it)[r];
-    const std::string rp = full + "[" + std::to_string(r) + "]";
-    if (!row.is_array() || row.size() != 3) return fail(full, rp + " must be an array of 3 numbers");
-    for (std::size_t k = 0; k < 3; ++k)
-      if (!element(*f, rp + "[" + std::to_string(k) + "]", row[k], out[r][k])) return false;
-  }
+  double rows[9];
+  if (!square_rows(*f, full, *it, 3, rows)) return false;
+  for (std::size_t r = 0; r < 3; ++r)
+    for (std::size_t k = 0; k < 3; ++k) out[r][k] = rows[r * 3 + k];
   present = true;
   return true;
 }
@@ -404,17 +415,8 @@ bool FieldReader::square_matrix(const json& obj, const std::string& path, const 
   const auto it = obj.find(key);
   if (it == obj.end() || it->is_null()) return true;
   const auto n = static_cast<std::size_t>(f->size);
-  const std::string shape = std::to_string(n) + "x" + std::to_string(n);
-  if (!it->is_array() || it->size() != n) return fail(full, full + " must be a " + shape + " array (rows)");
   out.assign(n * n, 0.0);
-  for (std::size_t r = 0; r < n; ++r) {
-    const json& row = (*it)[r];
-    const std::string rp = full + "[" + std::to_string(r) + "]";
-    if (!row.is_array() || row.size() != n)
-      return fail(full, rp + " must be an array of " + std::to_string(n) + " numbers");
-    for (std::size_t k = 0; k < n; ++k)
-      if (!element(*f, rp + "[" + std::to_string(k) + "]", row[k], out[r * n + k])) return false;
-  }
+  if (!square_rows(*f, full, *it, n, out.data())) return false;
   present = true;
   return true;
 }

@@ -3,6 +3,7 @@
 // with its type, unit and physical range, and the one reader that applies them. Fields that the
 // firmware also holds (protocol/settings.hpp) take their ranges from the firmware's field list,
 // so a range is written once. `dss fields` prints this table (docs/host-inputs.md).
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -91,6 +92,9 @@ class FieldReader {
   bool in_range(const InputField& f, const std::string& full_path, double v);
   bool element(const InputField& f, const std::string& full_path, const nlohmann::json& e,
                double& out);
+  // An n x n array of rows at `full_path` into `out` (row-major, n^2 values).
+  bool square_rows(const InputField& f, const std::string& full_path, const nlohmann::json& value,
+                   std::size_t n, double* out);
 
   InputFile file_;
   const KeyLines* lines_;
