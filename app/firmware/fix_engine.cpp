@@ -6,6 +6,7 @@
 
 #include "catalog/catalog.hpp"
 #include "core/dss_assert.hpp"
+#include "protocol/calibration_cov_config.hpp"
 #include "protocol/integrity_config.hpp"
 
 namespace dss::firmware {
@@ -62,6 +63,7 @@ fix::PipelineConfig pipeline_config(const protocol::Settings& s) {
   p.eta_rad = s.deflection.eta_arcsec * kRadPerArcsec;
   p.unit_norm = s.batch.solver == static_cast<std::uint8_t>(protocol::SolverKind::kUnitNorm);
   protocol::apply_integrity_settings(s.integrity, p);
+  p.calibration_cov = protocol::calibration_cov_of(s.calibration_cov);
   p.fast_path_max_s = kFastPathMaxS;
   p.body = static_cast<astro::BodyId>(s.body.body);
   p.h_m = s.body.height_m;

@@ -169,7 +169,7 @@ int main(int argc, char** argv) {
   }
 
   hal::posix::FileBlockStorage storage;
-  if (storage.open(storage_path, 2, 512) != hal::StorageStatus::kOk) {
+  if (storage.open(storage_path, settings::kStoreBlocks, settings::kStoreRawBlockBytes) != hal::StorageStatus::kOk) {
     std::fprintf(stderr, "dss-firmware-host: cannot open the settings file %s\n", storage_path.c_str());
     return 1;
   }

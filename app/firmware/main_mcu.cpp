@@ -89,6 +89,8 @@ int main() {
   g_loop.attach_nmea(g_nmea_uart);
   read_cmdline();
   mcu::SemihostingBlockStorage::Options so;
+  so.block_count = settings::kStoreBlocks;
+  so.raw_block_size = settings::kStoreRawBlockBytes;
   so.chunk_delay_us = g_options.chunk_delay_us;
   so.clock_us = &clock_us;
   if (g_storage.open(g_options.storage, so) != hal::StorageStatus::kOk)

@@ -27,6 +27,7 @@
 #include "hal/block_storage.hpp"
 #include "hal/clock.hpp"
 #include "hal/serial_port.hpp"
+#include "protocol/calibration_cov_link.hpp"
 #include "protocol/commands.hpp"
 #include "protocol/crc32c.hpp"
 #include "protocol/frame.hpp"
@@ -172,9 +173,7 @@ class Superloop {
     ml.settle_us = static_cast<std::uint64_t>(settings_.limits.settle_ms) * 1000u;
     motion_.set_limits(ml);
     nmea_fix_count_ = 0;  // a new rate counts from the next fix
-    std::uint8_t buf[protocol::kMaxPayload];
-    const std::size_t n = protocol::write_settings(settings_, buf, sizeof buf);
-    settings_crc_ = protocol::crc32c(buf, n);
+    settings_crc_ = protocol::settings_crc(settings_);
   }
 
   void note_error(protocol::ErrorSource src, std::uint8_t code) {
@@ -354,7 +353,7 @@ class Superloop {
       return;
     }
     Settings next = settings_;
-    const CommandOutcome o = apply_command(f, settings_, next);
+    const CommandOutcome o = apply_command(f, settings_, cov_staging_, next);
     if (o.reason != NakReason::kNone) {
       send_nak(f.message_id, f.sequence, o.reason, o.field);
       return;
@@ -363,11 +362,7 @@ class Superloop {
       utc_offset_us_ = o.t_utc_us - static_cast<std::int64_t>(now);
       time_set_ = true;
     }
-    if (o.send_settings) {
-      std::uint8_t p[kMaxPayload];
-      const std::size_t n = write_settings(settings_, p, sizeof p);
-      send_frame(kMsgSettings, p, n);
-    }
+    if (o.send_settings) send_settings();
     if (o.settings_changed) {
       const hal::StorageStatus st = store_.save(next);
       if (st != hal::StorageStatus::kOk) {
@@ -382,6 +377,15 @@ class Superloop {
       apply_settings();
     }
     send_ack(f.message_id, f.sequence);
+  }
+
+  // GET_SETTINGS: the record, then the covariance's two parts (PROTOCOL.md, 0x05 and 0x08).
+  void send_settings() {
+    using namespace protocol;
+    std::uint8_t p[kMaxPayload];
+    send_frame(kMsgSettings, p, write_settings(settings_, p, sizeof p));
+    for (int part = 0; part < kCovParts; ++part)
+      send_frame(kMsgCalibrationCov, p, encode_calibration_cov_part(settings_.calibration_cov, part, p, sizeof p));
   }
 
   protocol::SensorState sensor_state(bool seen, std::uint64_t last_us, std::uint64_t silent_us,
@@ -454,6 +458,7 @@ class Superloop {
   tufftilt::D801Driver<InclPort> incl_;
   settings::SettingsStore<Storage> store_;
   protocol::Settings settings_{};
+  protocol::CovUploadStaging cov_staging_{};
   std::uint32_t settings_crc_ = 0;
   FixEngine engine_;
   InclinometerHistory history_;
@@ -463,6 +468,7 @@ class Superloop {
   // commands queued in one step, while the UART drains 11.5 bytes per ms.
   static constexpr std::size_t kLinkTxQueueBytes = 2048;
   static_assert(kLinkTxQueueBytes >= 4 * protocol::kMaxWireSize, "a settings reply and a fix with room to spare");
+  static_assert(protocol::kCovPartPayloadMax <= protocol::kMaxPayload);
   TxQueue<kLinkTxQueueBytes> tx_;
   NmeaPort* nmea_port_ = nullptr;
   static constexpr std::size_t kNmeaTxQueueBytes = 1024;  // three fixes of all four sentences

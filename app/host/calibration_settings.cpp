@@ -1,8 +1,11 @@
 #include "host/calibration_settings.hpp"
 
-#include <cmath>
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
+
+#include "protocol/calibration_cov_config.hpp"
 
 namespace dss::host {
 
@@ -74,17 +77,6 @@ namespace dss::host {
 
 namespace {
 
-// The firmware's range of each of the 14 parameters (SET_CALIBRATION's field list, whose first
-// 14 fields are the covariance's order).
-struct RangeList {
-  std::array<double, kCalibrationParams> half{};
-  int n = 0;
-  void f64(double&, double lo, double hi) {
-    if (n < kCalibrationParams) half[static_cast<std::size_t>(n)] = 0.5 * (hi - lo);
-    ++n;
-  }
-};
-
 std::string param_name(int i) { return std::string(kCalibrationParamNames[static_cast<std::size_t>(i)]); }
 
 std::string pair_defect(const CalibrationCovMatrix& p) {
@@ -106,11 +98,8 @@ std::string pair_defect(const CalibrationCovMatrix& p) {
 
 std::string calibration_cov_error(const CalibrationCovMatrix& p) {
   if (!p.allFinite()) return "calibration_cov.matrix must be finite";
-  protocol::CalibrationSettings bounds{};
-  RangeList ranges;
-  protocol::visit_fields(bounds, ranges);
   for (int i = 0; i < kCalibrationParams; ++i) {
-    const double half = ranges.half[static_cast<std::size_t>(i)];
+    const double half = protocol::kCalibrationHalfRanges.half[i];  // SET_CALIBRATION's ranges
     if (p(i, i) >= 0.0 && p(i, i) <= half * half) continue;
     char buf[240];
     std::snprintf(buf, sizeof buf,
@@ -122,6 +111,52 @@ std::string calibration_cov_error(const CalibrationCovMatrix& p) {
   }
   if (std::string why = pair_defect(p); !why.empty()) return why;
   if (calibration_cov_valid(p) != Status::kOk) return "calibration_cov.matrix is not positive semi-definite";
+  return "";
+}
+
+namespace {
+
+// Cholesky factor of a positive semi-definite correlation matrix (unit or zero diagonal): a
+// pivot that vanishes (a zero variance, or a parameter fixed by the others) leaves its column 0.
+CalibrationCovMatrix semidefinite_cholesky(const CalibrationCovMatrix& r) {
+  constexpr double kZeroPivot = 1e-12;
+  CalibrationCovMatrix l = CalibrationCovMatrix::Zero();
+  for (int j = 0; j < kCalibrationParams; ++j) {
+    const double d = r(j, j) - l.row(j).head(j).squaredNorm();
+    if (d <= kZeroPivot) continue;
+    l(j, j) = std::sqrt(d);
+    for (int i = j + 1; i < kCalibrationParams; ++i)
+      l(i, j) = (r(i, j) - l.row(i).head(j).dot(l.row(j).head(j))) / l(j, j);
+  }
+  return l;
+}
+
+}  // namespace
+
+std::string calibration_cov_factor(const CalibrationCovMatrix& p, protocol::CalibrationCovSettings& out,
+                                   double& max_error) {
+  const Eigen::Matrix<double, kCalibrationParams, 1> sd = p.diagonal().cwiseMax(0.0).cwiseSqrt();
+  const Eigen::Matrix<double, kCalibrationParams, 1> inv =
+      sd.unaryExpr([](double x) { return x > 0.0 ? 1.0 / x : 0.0; });
+  const CalibrationCovMatrix l = sd.asDiagonal() * semidefinite_cholesky(inv.asDiagonal() * p * inv.asDiagonal());
+  protocol::CalibrationCovSettings f;
+  f.present = 1;
+  for (int i = 0; i < kCalibrationParams; ++i)
+    for (int j = 0; j <= i; ++j) f.factor[protocol::cov_factor_index(i, j)] = static_cast<float>(l(i, j));
+  const CalibrationCovMatrix back = protocol::calibration_cov_of(f).p;
+  max_error = 0.0;
+  for (int i = 0; i < kCalibrationParams; ++i)
+    for (int j = 0; j < kCalibrationParams; ++j)
+      if (const double scale = sd(i) * sd(j); scale > 0.0)
+        max_error = std::max(max_error, std::fabs(back(i, j) - p(i, j)) / scale);
+  if (max_error > 1e-6) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "calibration_cov.matrix: its float factor reproduces it only to %.3g of its standard "
+                  "deviations (1e-6 needed): not positive semi-definite enough to send", max_error);
+    return buf;
+  }
+  out = f;
   return "";
 }
 

@@ -24,4 +24,13 @@ std::string calibration_range_error(const protocol::CalibrationSettings& s);
 // first defect, naming the parameters.
 std::string calibration_cov_error(const CalibrationCovMatrix& p);
 
+// A usable covariance (calibration_cov_error empty) as the firmware's setting: its lower
+// triangular factor L, P = L L^T, rounded to float (SET_CALIBRATION_COV). The factor is that of
+// the correlation matrix scaled back by the standard deviations, so that parameters of very
+// different units lose nothing to each other; a parameter of variance 0 (held without a prior)
+// gets a zero row. Empty when L L^T, as the firmware computes it (calibration_cov_config.hpp),
+// matches P to 1e-6 of sqrt(P_ii P_jj) in every entry; `max_error` is that worst relative error.
+std::string calibration_cov_factor(const CalibrationCovMatrix& p, protocol::CalibrationCovSettings& out,
+                                   double& max_error);
+
 }  // namespace dss::host

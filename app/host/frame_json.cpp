@@ -12,11 +12,28 @@
 #include "astro/body.hpp"
 #include "firmware/health_names.hpp"
 #include "host/fix_record.hpp"
+#include "protocol/calibration_cov_link.hpp"
 #include "protocol/commands.hpp"
 
 namespace dss::host {
 
 namespace {
+
+// One part of the covariance factor read back (PROTOCOL.md 0x08), as it came: its entries are
+// those of the packed factor from `first_entry` on.
+std::optional<nlohmann::ordered_json> calibration_cov_to_json(const protocol::Frame& f) {
+  using namespace protocol;
+  CovReadback check;
+  if (!check.add(f.payload, f.payload_size)) return std::nullopt;
+  ByteReader r(f.payload, f.payload_size);
+  const int part = r.u8();
+  nlohmann::ordered_json j{{"type", "calibration_cov"}, {"seq", f.sequence}, {"part", part},
+                           {"present", r.u8() != 0}, {"first_entry", kCovPartFirst[part]}};
+  nlohmann::ordered_json entries = nlohmann::ordered_json::array();
+  for (int k = 0; k < kCovPartEntries[part]; ++k) entries.push_back(r.f32());
+  j["factor"] = std::move(entries);
+  return j;
+}
 
 constexpr double kDegPerRad = 57.295779513082320876798;
 constexpr double kArcsecPerRad = kDegPerRad * 3600.0;
@@ -365,6 +382,13 @@ void FrameStreamDecoder::handle(const protocol::Frame& f) {
       nlohmann::ordered_json j = settings_to_json(s);
       j["seq"] = f.sequence;
       on_line_(j);
+      return;
+    }
+    case kMsgCalibrationCov: {
+      const std::optional<nlohmann::ordered_json> j = calibration_cov_to_json(f);
+      if (!j) return bad("CALIBRATION_COV");
+      ++counts_.calibration_cov;
+      on_line_(*j);
       return;
     }
     case kMsgFault: {

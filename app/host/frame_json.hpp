@@ -36,6 +36,7 @@ nlohmann::ordered_json settings_to_json(const protocol::Settings& s);
 
 struct DecodeCounts {
   std::uint64_t fixes = 0, statuses = 0, acks = 0, naks = 0, settings = 0, integrity = 0, faults = 0;
+  std::uint64_t calibration_cov = 0;  // parts of the covariance read-back (two per GET_SETTINGS)
   std::uint64_t unknown_ids = 0;    // good frames whose id this decoder does not know (skipped)
   std::uint64_t bad_payloads = 0;   // good frames of a known id with a payload of the wrong size
   std::uint64_t implausible_fixes = 0;  // FIX frames flagged valid whose values cannot be (shown invalid)

@@ -2,6 +2,8 @@
 
 #include <type_traits>
 
+#include "protocol/calibration_cov_link.hpp"
+
 namespace dss::protocol {
 
 namespace {
@@ -28,7 +30,10 @@ CommandOutcome read_group(const Frame& f, const Settings& current, Group Setting
     o.reason = NakReason::kInconsistent;
     return o;
   }
-  if constexpr (std::is_same_v<Group, CalibrationSettings>) candidate.calibration_set = 1;
+  if constexpr (std::is_same_v<Group, CalibrationSettings>) {
+    candidate.calibration_set = 1;
+    candidate.calibration_cov = CalibrationCovSettings{};  // a covariance belongs to its calibration
+  }
   o.settings_changed = true;
   next = candidate;
   return o;
@@ -37,6 +42,14 @@ CommandOutcome read_group(const Frame& f, const Settings& current, Group Setting
 }  // namespace
 
 CommandOutcome apply_command(const Frame& f, const Settings& current, Settings& next) {
+  CovUploadStaging none;
+  return apply_command(f, current, none, next);
+}
+
+CommandOutcome apply_command(const Frame& f, const Settings& current, CovUploadStaging& staging,
+                             Settings& next) {
+  if (f.message_id == kCmdSetCalibrationCov) return apply_set_calibration_cov(f, current, staging, next);
+  staging.has_first = false;
   CommandOutcome o;
   switch (f.message_id) {
     case kCmdSetTime: {

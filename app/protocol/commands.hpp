@@ -27,8 +27,14 @@ struct CommandOutcome {
 // True for ids in the command range (0x10-0x1F), known or not.
 constexpr bool is_command_id(std::uint8_t id) { return id >= 0x10u && id <= 0x1Fu; }
 
+struct CovUploadStaging;  // calibration_cov_link.hpp
+
 // Decodes and checks `frame` against `current`. On acceptance `next` holds the settings the
-// command asks for; on refusal `next` is untouched.
+// command asks for; on refusal `next` is untouched. `staging` carries a SET_CALIBRATION_COV
+// upload from its first part to its second (any other command discards it).
+CommandOutcome apply_command(const Frame& frame, const Settings& current, CovUploadStaging& staging,
+                             Settings& next);
+// One command with no upload in progress.
 CommandOutcome apply_command(const Frame& frame, const Settings& current, Settings& next);
 
 // Payload encoders for the host side (return the size, 0 if `capacity` is too small).

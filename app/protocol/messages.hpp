@@ -16,6 +16,7 @@ inline constexpr std::uint8_t kMsgNak = 0x04;
 inline constexpr std::uint8_t kMsgSettings = 0x05;
 inline constexpr std::uint8_t kMsgIntegrity = 0x06;
 inline constexpr std::uint8_t kMsgFault = 0x07;
+inline constexpr std::uint8_t kMsgCalibrationCov = 0x08;  // a part of the covariance read-back
 // Host -> firmware.
 inline constexpr std::uint8_t kCmdSetTime = 0x10;
 inline constexpr std::uint8_t kCmdSetEop = 0x11;
@@ -29,6 +30,7 @@ inline constexpr std::uint8_t kCmdSetDeflection = 0x18;
 inline constexpr std::uint8_t kCmdSetIntegrity = 0x19;
 inline constexpr std::uint8_t kCmdSetNmea = 0x1A;
 inline constexpr std::uint8_t kCmdSetBody = 0x1C;
+inline constexpr std::uint8_t kCmdSetCalibrationCov = 0x1D;
 inline constexpr std::uint8_t kCmdGetSettings = 0x1E;
 inline constexpr std::uint8_t kCmdResetSettings = 0x1F;
 

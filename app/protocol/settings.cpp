@@ -1,5 +1,7 @@
 #include "protocol/settings.hpp"
 
+#include "protocol/crc32c.hpp"
+
 namespace dss::protocol {
 
 bool is_rotation(const MountSettings& m) {
@@ -54,7 +56,44 @@ bool settings_valid(const Settings& s) {
   std::uint8_t buf[encoded_size<Settings>()];
   const std::size_t n = write_settings(s, buf, sizeof buf);
   Settings check;
-  return n == sizeof buf && read_settings(buf, n, check);
+  std::uint8_t cov[encoded_size<CalibrationCovSettings>()];
+  const std::size_t n_cov = write_calibration_cov(s.calibration_cov, cov, sizeof cov);
+  return n == sizeof buf && read_settings(buf, n, check) && n_cov == sizeof cov &&
+         read_calibration_cov(cov, n_cov, check.calibration_cov);
+}
+
+bool calibration_cov_consistent(const CalibrationCovSettings& c) {
+  if (c.present != 0) return true;
+  for (const float x : c.factor)
+    if (x != 0.0f) return false;
+  return true;
+}
+
+std::size_t write_calibration_cov(const CalibrationCovSettings& c, std::uint8_t* out,
+                                  std::size_t capacity) {
+  CalibrationCovSettings copy = c;
+  ByteWriter w(out, capacity);
+  FieldWriter fw(w);
+  visit_fields(copy, fw);
+  return w.ok() ? w.size() : 0;
+}
+
+bool read_calibration_cov(const std::uint8_t* data, std::size_t n, CalibrationCovSettings& out) {
+  CalibrationCovSettings c;
+  ByteReader r(data, n);
+  FieldReader fr(r);
+  visit_fields(c, fr);
+  if (!r.done() || fr.problem() != FieldReader::kFine || !calibration_cov_consistent(c)) return false;
+  out = c;
+  return true;
+}
+
+std::uint32_t settings_crc(const Settings& s) {
+  std::uint8_t buf[encoded_size<Settings>()];
+  std::uint8_t cov[encoded_size<CalibrationCovSettings>()];
+  const std::size_t n = write_settings(s, buf, sizeof buf);
+  const std::size_t n_cov = write_calibration_cov(s.calibration_cov, cov, sizeof cov);
+  return crc32c_final(crc32c_update(crc32c_update(kCrc32cInit, buf, n), cov, n_cov));
 }
 
 }  // namespace dss::protocol

@@ -116,6 +116,20 @@ struct BodySettings {
   double height_m = 0.0;
 };
 
+// The calibration's covariance P_c (docs/calibration.md, "Calibration uncertainty in fixes") as
+// its lower-triangular factor L, P_c = L L^T, in the 14 parameters' order of CalibrationSettings:
+// whatever the rounding to float, L L^T is positive semi-definite, so the firmware checks ranges
+// only. Packed row by row: entry (i, j), j <= i, at i (i + 1) / 2 + j. Not part of the SETTINGS
+// record: its own record and messages (PROTOCOL.md, 0x1D and 0x08).
+inline constexpr int kCovParams = 14;
+inline constexpr int kCovFactorEntries = kCovParams * (kCovParams + 1) / 2;  // 105
+constexpr int cov_factor_index(int row, int col) { return row * (row + 1) / 2 + col; }
+
+struct CalibrationCovSettings {
+  std::uint8_t present = 0;  // 0: fixes count sensor noise only (then every entry is 0)
+  float factor[kCovFactorEntries] = {};
+};
+
 struct Settings {
   CalibrationSettings calibration;
   std::uint8_t calibration_set = 0;  // 0 until a calibration is accepted (FIX flag bit 2)
@@ -129,10 +143,13 @@ struct Settings {
   NmeaSettings nmea;  // layout 2
   IntegritySettings integrity;  // layout 3
   BodySettings body;  // layout 4
+  // Not in visit_fields(Settings): stored and sent beside the record (settings_store.hpp).
+  CalibrationCovSettings calibration_cov;
 };
 
 // Field lists. V provides f64(double&, lo, hi), u8(std::uint8_t&, lo, hi) and
-// u32(std::uint32_t&, lo, hi); the ranges are inclusive.
+// u32(std::uint32_t&, lo, hi) (and f32(float&, lo, hi) for the covariance factor); the ranges
+// are inclusive.
 template <class V>
 constexpr void visit_fields(CalibrationSettings& c, V& v) {
   for (double& r : c.r_x_rad) v.f64(r, -0.2, 0.2);
@@ -214,6 +231,36 @@ constexpr void visit_fields(BodySettings& b, V& v) {
   v.u8(b.body, 0, kBodyCodeMax);
   v.f64(b.height_m, kMinBodyHeightM, kMaxBodyHeightM);
 }
+// Half the range of each of the 14 calibration parameters (the first 14 fields above): the
+// bound of every entry of the covariance factor's row for that parameter (sqrt of its largest
+// variance).
+struct CalibrationHalfRanges {
+  double half[kCovParams] = {};
+  int n = 0;
+  constexpr void f64(double&, double lo, double hi) {
+    if (n < kCovParams) half[n] = 0.5 * (hi - lo);
+    ++n;
+  }
+  constexpr void u8(std::uint8_t&, std::uint8_t, std::uint8_t) {}
+  constexpr void u32(std::uint32_t&, std::uint32_t, std::uint32_t) {}
+};
+constexpr CalibrationHalfRanges calibration_half_ranges() {
+  CalibrationSettings c{};
+  CalibrationHalfRanges h{};
+  visit_fields(c, h);
+  return h;
+}
+inline constexpr CalibrationHalfRanges kCalibrationHalfRanges = calibration_half_ranges();
+
+template <class V>
+constexpr void visit_fields(CalibrationCovSettings& c, V& v) {
+  v.u8(c.present, 0, 1);
+  for (int i = 0; i < kCovParams; ++i) {
+    const double h = kCalibrationHalfRanges.half[i];
+    for (int j = 0; j <= i; ++j) v.f32(c.factor[cov_factor_index(i, j)], j == i ? 0.0 : -h, h);
+  }
+}
+
 template <class V>
 constexpr void visit_fields(Settings& s, V& v) {
   visit_fields(s.calibration, v);
@@ -237,6 +284,7 @@ class FieldWriter {
   void f64(double& x, double, double) { w_.f64(x); }
   void u8(std::uint8_t& x, std::uint8_t, std::uint8_t) { w_.u8(x); }
   void u32(std::uint32_t& x, std::uint32_t, std::uint32_t) { w_.u32(x); }
+  void f32(float& x, double, double) { w_.f32(x); }
 
  private:
   ByteWriter& w_;
@@ -266,6 +314,13 @@ class FieldReader {
     x = v;
     ++index_;
   }
+  void f32(float& x, double lo, double hi) {
+    const float v = r_.f32();
+    if (!std::isfinite(v)) note(kNotFinite);
+    else if (static_cast<double>(v) < lo || static_cast<double>(v) > hi) note(kOutOfRange);
+    x = v;
+    ++index_;
+  }
 
   enum Problem : std::uint8_t { kFine = 0, kOutOfRange, kNotFinite };
   Problem problem() const { return problem_; }
@@ -290,6 +345,7 @@ class FieldCounter {
   constexpr void f64(double&, double, double) { ++fields, bytes += 8; }
   constexpr void u8(std::uint8_t&, std::uint8_t, std::uint8_t) { ++fields, bytes += 1; }
   constexpr void u32(std::uint32_t&, std::uint32_t, std::uint32_t) { ++fields, bytes += 4; }
+  constexpr void f32(float&, double, double) { ++fields, bytes += 4; }
   int fields = 0;
   int bytes = 0;
 };
@@ -310,13 +366,26 @@ bool is_rotation(const MountSettings& m);
 // output off the Earth (docs/nmea.md: a terrestrial format).
 bool settings_consistent(const Settings& s);
 
-// Every field in range and C_SA a rotation (settings from storage are checked like commands).
+// Every field in range and C_SA a rotation (settings from storage are checked like commands),
+// the covariance factor included.
 bool settings_valid(const Settings& s);
 
-// Serialises all settings (the SETTINGS message payload and the stored record's body).
-// Returns the byte count, 0 when `capacity` is too small.
+// The covariance group: present 0 comes with every entry 0 (one encoding of "none").
+bool calibration_cov_consistent(const CalibrationCovSettings& c);
+// Its bytes (421) and their checked parse; `out` untouched unless valid and consistent.
+std::size_t write_calibration_cov(const CalibrationCovSettings& c, std::uint8_t* out, std::size_t capacity);
+bool read_calibration_cov(const std::uint8_t* data, std::size_t n, CalibrationCovSettings& out);
+
+// STATUS's and ACK's settings_crc: CRC-32C of the record's bytes (write_settings) followed by the
+// covariance group's (write_calibration_cov), which is what SETTINGS and the two CALIBRATION_COV
+// parts of a read-back carry.
+std::uint32_t settings_crc(const Settings& s);
+
+// Serialises every setting but the covariance (the SETTINGS message payload and the stored
+// record's body). Returns the byte count, 0 when `capacity` is too small.
 std::size_t write_settings(const Settings& s, std::uint8_t* out, std::size_t capacity);
-// Parses and checks; `out` untouched unless the bytes are exactly a valid settings record.
+// Parses and checks; `out` untouched unless the bytes are exactly a valid settings record (its
+// covariance is then absent: read_calibration_cov fills it from its own bytes).
 bool read_settings(const std::uint8_t* data, std::size_t n, Settings& out);
 
 // Layouts of the settings record. A new layout only appends groups at the end of Settings (and

@@ -124,10 +124,12 @@ int run_decode(int argc, char** argv) {
   const auto& fc = decoder.frame_counters();
   std::fprintf(stderr,
                "dss decode: %" PRIu64 " fixes, %" PRIu64 " status, %" PRIu64 " ack, %" PRIu64
-               " nak, %" PRIu64 " settings, %" PRIu64 " integrity; %" PRIu64 " bad frames (crc %u, cut short %u, too long %u, "
+               " nak, %" PRIu64 " settings, %" PRIu64 " calibration_cov, %" PRIu64 " integrity, %" PRIu64
+               " fault; %" PRIu64 " bad frames (crc %u, cut short %u, too long %u, "
                "too short %u, version %u, bad payload %" PRIu64 ", unterminated %" PRIu64 "); %" PRIu64
                " implausible fixes shown invalid; %" PRIu64 " unknown ids skipped\n",
-               c.fixes, c.statuses, c.acks, c.naks, c.settings, c.integrity, decoder.bad_frames(), fc.bad_crc,
+               c.fixes, c.statuses, c.acks, c.naks, c.settings, c.calibration_cov, c.integrity, c.faults,
+               decoder.bad_frames(), fc.bad_crc,
                fc.truncated, fc.overruns, fc.too_short, fc.bad_version, c.bad_payloads,
                c.unterminated, c.implausible_fixes, c.unknown_ids);
   if (std::string why; plot.wanted() && !plot.write(truth, summary.text(), why)) {

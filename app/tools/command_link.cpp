@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <thread>
 
+#include "protocol/calibration_cov_link.hpp"
 #include "protocol/commands.hpp"
 
 namespace dss::tools {
@@ -73,20 +74,40 @@ std::optional<Reply> command(Link& link, std::uint8_t id, const std::uint8_t* p,
   return std::nullopt;
 }
 
-// GET_SETTINGS and the SETTINGS reply.
+namespace {
+
+// The reply to one GET_SETTINGS (sequence `seq`): SETTINGS, the covariance's two parts, then the
+// ACK. A firmware without the covariance sends no parts: it has none.
+std::optional<protocol::Settings> settings_reply(Link& link, std::uint16_t seq, Clock::time_point deadline) {
+  std::optional<protocol::Settings> record;
+  protocol::CovReadback cov;
+  protocol::Frame f;
+  while (link.next(f, deadline)) {
+    protocol::Settings s;
+    protocol::AckMessage ack;
+    if (f.message_id == protocol::kMsgSettings && protocol::read_settings(f.payload, f.payload_size, s)) {
+      record = s;
+    } else if (f.message_id == protocol::kMsgCalibrationCov) {
+      cov.add(f.payload, f.payload_size);
+    } else if (f.message_id == protocol::kMsgAck && protocol::decode_ack(f.payload, f.payload_size, ack) &&
+               ack.command_id == protocol::kCmdGetSettings && ack.command_sequence == seq) {
+      if (!record) return std::nullopt;
+      if (cov.any() && !cov.result(record->calibration_cov)) return std::nullopt;  // a part was lost
+      return record;
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 std::optional<protocol::Settings> read_back(Link& link, double timeout_s, int attempts) {
   for (int a = 0; a < attempts; ++a) {
     std::uint16_t seq = 0;
     if (!link.send(protocol::kCmdGetSettings, nullptr, 0, seq)) return std::nullopt;
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                              std::chrono::duration<double>(timeout_s));
-    protocol::Frame f;
-    while (link.next(f, deadline)) {
-      protocol::Settings s;
-      if (f.message_id == protocol::kMsgSettings && protocol::read_settings(f.payload, f.payload_size, s)) {
-        return s;
-      }
-    }
+    if (auto s = settings_reply(link, seq, deadline)) return s;
   }
   return std::nullopt;
 }

@@ -42,7 +42,8 @@ struct Reply {
 std::optional<Reply> command(Link& link, std::uint8_t id, const std::uint8_t* p, std::size_t n,
                              double timeout_s, int attempts, const char* tool);
 
-// GET_SETTINGS and the SETTINGS reply.
+// GET_SETTINGS and its reply: the settings in use, the calibration covariance included (nullopt
+// when no complete reply came in `attempts` tries).
 std::optional<protocol::Settings> read_back(Link& link, double timeout_s, int attempts);
 
 }  // namespace dss::tools

@@ -28,13 +28,12 @@ StorageStatus FakeBlockStorage::write(std::uint32_t block, std::span<const std::
   std::vector<std::uint8_t> image(raw_block_size_);
   const StorageStatus st = encode_block(payload, image);
   if (st != StorageStatus::kOk) return st;
+  const bool torn = tear_after_ >= 0 && tear_skip_-- == 0;  // the write the power cut hits
   auto dst = raw(block);
   std::fill(dst.begin(), dst.end(), kErasedByte);
-  const std::size_t n = tear_after_ >= 0 ? std::min(static_cast<std::size_t>(tear_after_), image.size())
-                                         : image.size();
+  const std::size_t n = torn ? std::min(static_cast<std::size_t>(tear_after_), image.size()) : image.size();
   std::copy(image.begin(), image.begin() + static_cast<std::ptrdiff_t>(n), dst.begin());
-  const bool torn = tear_after_ >= 0;
-  tear_after_ = -1;
+  if (torn) tear_after_ = -1;
   return torn ? StorageStatus::kIoError : StorageStatus::kOk;
 }
 

@@ -24,7 +24,12 @@ class FakeBlockStorage {
 
   // Faults.
   void flip_bit(std::uint32_t block, std::size_t byte, int bit);
-  void tear_next_write(std::size_t bytes_written) { tear_after_ = static_cast<long>(bytes_written); }
+  // The power fails `bytes_written` bytes into a write: the next one, or the one after
+  // `writes_first` more complete writes.
+  void tear_next_write(std::size_t bytes_written, int writes_first = 0) {
+    tear_after_ = static_cast<long>(bytes_written);
+    tear_skip_ = writes_first;
+  }
   void set_failing(bool failing) { failing_ = failing; }
   std::span<std::uint8_t> raw(std::uint32_t block);
 
@@ -36,6 +41,7 @@ class FakeBlockStorage {
   std::size_t raw_block_size_;
   std::vector<std::uint8_t> mem_;
   long tear_after_ = -1;
+  int tear_skip_ = 0;
   bool failing_ = false;
 };
 static_assert(BlockStorage<FakeBlockStorage>);

@@ -170,3 +170,37 @@ TEST(FixEngine, TooFewKnownStarsGiveAnInvalidFix) {
   EXPECT_EQ(fix.n_stars, 2);
   EXPECT_EQ(engine.counters().stars_unidentified, r.n_stars - 2);
 }
+
+// The covariance setting reaches the fix: a latitude offset of standard deviation s (dphi) adds
+// (s M)^2 to the north variance and nothing east, whatever the orientation; a pooled fix keeps
+// all of it (the calibration error is common to its frames).
+TEST(FixEngine, CalibrationCovarianceSettingWidensTheFixByItsTerm) {
+  const test::TestScene scene;
+  const double sigma_dphi_rad = 1e-5;
+  const double north_m2 = std::pow(sigma_dphi_rad * meridian_radius_m(kWgs84, scene.lat_rad), 2);
+  for (const std::uint8_t frames : {std::uint8_t{1}, std::uint8_t{4}}) {
+    protocol::Settings plain;
+    plain.batch.frames_per_fix = frames;
+    protocol::Settings with = plain;
+    with.calibration_cov.present = 1;
+    with.calibration_cov.factor[protocol::cov_factor_index(7, 7)] = static_cast<float>(sigma_dphi_rad);
+    FixMessage fix[2];
+    for (int k = 0; k < 2; ++k) {
+      std::mt19937_64 rng(11);  // the same frames for both
+      firmware::FixEngine engine;
+      engine.configure(k == 0 ? plain : with);
+      for (int f = 0; f < frames; ++f)
+        engine.add_frame(scene.tracker(scene.t0_utc_us + 500000LL * f, rng), scene.inclinometer(rng), {}, fix[k]);
+      ASSERT_TRUE(fix[k].flags & protocol::kFixValid);
+      ASSERT_EQ(fix[k].n_frames, frames);
+    }
+    const double nn[2] = {fix[0].cov_nn_m2, fix[1].cov_nn_m2};
+    const double ee[2] = {fix[0].cov_ee_m2, fix[1].cov_ee_m2};
+    const double ne[2] = {fix[0].cov_ne_m2, fix[1].cov_ne_m2};
+    EXPECT_NEAR(nn[1] - nn[0], north_m2, 0.01 * north_m2) << int{frames} << " frames";
+    EXPECT_NEAR(ee[1], ee[0], 1e-4 * ee[0]);
+    EXPECT_NEAR(ne[1], ne[0], 1e-3 * ee[0]);
+    EXPECT_EQ(fix[1].lat_rad, fix[0].lat_rad);  // the fix itself is unchanged
+    EXPECT_GT(fix[1].sigma_geo_m, fix[0].sigma_geo_m);
+  }
+}

@@ -1,10 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <vector>
 
 #include "firmware/superloop.hpp"
 #include "hal/fake/fake_block_storage.hpp"
 #include "hal/fake/fake_serial_port.hpp"
+#include "protocol/calibration_cov_link.hpp"
 #include "protocol/commands.hpp"
 #include "protocol/frame.hpp"
 
@@ -26,7 +28,7 @@ struct Msg {
 struct Bench {
   FakeSerialPort tracker, incl, link;
   FakeClock clock;
-  FakeBlockStorage flash{2, 512};
+  FakeBlockStorage flash{settings::kStoreBlocks, settings::kStoreRawBlockBytes};
   Loop loop{tracker, incl, link, clock, flash};
   protocol::FrameReceiver rx;
   std::uint16_t seq = 0;
@@ -55,6 +57,15 @@ std::vector<std::uint8_t> settings_bytes(const protocol::Settings& s) {
   std::vector<std::uint8_t> b(protocol::kMaxPayload);
   b.resize(protocol::write_settings(s, b.data(), b.size()));
   return b;
+}
+
+// PROTOCOL.md's settings_crc: CRC-32C of the SETTINGS payload and the covariance group after it.
+std::uint32_t crc_of(const protocol::Settings& s) {
+  std::vector<std::uint8_t> b = settings_bytes(s);
+  const std::size_t n = b.size();
+  b.resize(n + 512);
+  b.resize(n + protocol::write_calibration_cov(s.calibration_cov, b.data() + n, 512));
+  return protocol::crc32c(b.data(), b.size());
 }
 
 const Msg* find(const std::vector<Msg>& v, std::uint8_t id) {
@@ -102,8 +113,7 @@ TEST(Superloop, AcceptedCommandIsStoredAckedAndSurvivesAReboot) {
   EXPECT_EQ(a.command_id, protocol::kCmdSetCalibration);
   EXPECT_EQ(b.loop.settings().calibration.dt_s, 0.25);
   EXPECT_EQ(b.loop.settings().calibration_set, 1);
-  const auto sb = settings_bytes(b.loop.settings());
-  EXPECT_EQ(a.settings_crc, protocol::crc32c(sb.data(), sb.size()));
+  EXPECT_EQ(a.settings_crc, crc_of(b.loop.settings()));
 
   Loop rebooted{b.tracker, b.incl, b.link, b.clock, b.flash};
   rebooted.start();
@@ -123,7 +133,7 @@ TEST(Superloop, CorruptedOrOutOfRangeCommandIsNakedAndChangesNothing) {
   b.send(protocol::kCmdSetCalibration, p, n, 30);  // one bit flipped on the wire
   cal.dt_s = 600.0;                                // out of range (+-60 s)
   b.send(protocol::kCmdSetCalibration, p, protocol::encode_group(cal, p, sizeof p));
-  b.send(0x1D, p, 0);                              // not a command we know
+  b.send(0x1B, p, 0);                              // not a command we know
   const auto msgs = b.run(20);
   std::vector<protocol::NakMessage> naks;
   for (const Msg& m : msgs) {
@@ -183,4 +193,52 @@ TEST(Superloop, GetSettingsAndSetTime) {
     }
   }
   EXPECT_TRUE(timed);
+}
+
+TEST(Superloop, CovarianceUploadInTwoPartsIsReadBackAndSurvivesAReboot) {
+  Bench b;
+  b.loop.start();
+  protocol::CalibrationCovSettings cov;
+  cov.present = 1;
+  cov.factor[protocol::cov_factor_index(7, 7)] = 1e-5f;  // dphi, rad
+  cov.factor[protocol::cov_factor_index(2, 0)] = -3e-6f;
+  std::uint8_t p[protocol::kMaxPayload];
+  b.send(protocol::kCmdSetCalibrationCov, p, protocol::encode_set_calibration_cov(cov, 0, p, sizeof p));
+  auto msgs = b.run(10);
+  const std::uint32_t crc_before = crc_of(protocol::Settings{});
+  protocol::AckMessage a;
+  ASSERT_NE(find(msgs, protocol::kMsgAck), nullptr);
+  ASSERT_TRUE(protocol::decode_ack(find(msgs, protocol::kMsgAck)->payload.data(), 7, a));
+  EXPECT_EQ(a.settings_crc, crc_before);  // staged only
+  EXPECT_EQ(b.loop.settings().calibration_cov.present, 0);
+  b.send(protocol::kCmdSetCalibrationCov, p, protocol::encode_set_calibration_cov(cov, 1, p, sizeof p));
+  b.send(protocol::kCmdGetSettings, p, 0);
+  msgs = b.run(40);
+  ASSERT_EQ(b.loop.settings().calibration_cov.present, 1);
+  ASSERT_TRUE(protocol::decode_ack(find(msgs, protocol::kMsgAck)->payload.data(), 7, a));
+  EXPECT_EQ(a.command_id, protocol::kCmdSetCalibrationCov);
+  EXPECT_EQ(a.settings_crc, crc_of(b.loop.settings()));
+  EXPECT_NE(a.settings_crc, crc_before);
+  // GET_SETTINGS: SETTINGS, part 0, part 1, then its ACK.
+  std::vector<std::uint8_t> ids;
+  for (const Msg& m : msgs)
+    if (m.id != protocol::kMsgStatus) ids.push_back(m.id);
+  const std::vector<std::uint8_t> want = {protocol::kMsgAck, protocol::kMsgSettings, protocol::kMsgCalibrationCov,
+                                          protocol::kMsgCalibrationCov, protocol::kMsgAck};
+  EXPECT_EQ(ids, want);
+  protocol::CovReadback rb;
+  for (const Msg& m : msgs) {
+    if (m.id == protocol::kMsgCalibrationCov) {
+      EXPECT_TRUE(rb.add(m.payload.data(), m.payload.size()));
+    }
+  }
+  protocol::CalibrationCovSettings got;
+  ASSERT_TRUE(rb.result(got));
+  EXPECT_EQ(got.present, 1);
+  EXPECT_EQ(std::memcmp(got.factor, cov.factor, sizeof cov.factor), 0);
+
+  Loop rebooted{b.tracker, b.incl, b.link, b.clock, b.flash};
+  rebooted.start();
+  EXPECT_EQ(rebooted.settings().calibration_cov.factor[protocol::cov_factor_index(7, 7)], 1e-5f);
+  EXPECT_EQ(rebooted.settings().calibration_cov.factor[protocol::cov_factor_index(2, 0)], -3e-6f);
 }

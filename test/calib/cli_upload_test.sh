@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # dss upload-calibration against the running firmware (host build, TCP command link): a fitted
-# calibration is acknowledged, read back bit for bit, marked in use (STATUS), and kept across a
-# restart (settings file); a value outside the firmware's range is refused locally, and when sent
-# anyway it is NAKed naming the field and changes nothing.
+# calibration and its covariance (SET_CALIBRATION_COV's two parts) are acknowledged, read back
+# bit for bit, marked in use (STATUS), and kept across a restart (settings file); a value outside
+# the firmware's range is refused locally, and when sent anyway it is NAKed naming the field and
+# changes nothing, the covariance included.
 # usage: cli_upload_test.sh DSS DSS_FIRMWARE_HOST DSS_CALIB_SYNTH
 set -euo pipefail
 dss=$1 fw=$2 synth=$3
@@ -42,7 +43,9 @@ o = json.loads(open(sys.argv[1]).read()); r = json.load(open(sys.argv[2]))
 assert o["ack"] and o["verified"] and o["calibration_set"], o
 assert o["in_use"] == r["calibration"], (o["in_use"], r["calibration"])
 assert o.get("default_calibration_in_use") is False, o
-print("upload: acknowledged, read back bit for bit, in use")
+assert "calibration_cov" in r and o["calibration_cov_sent"] and o["calibration_cov"]["ack"], o
+assert o["calibration_cov_in_use"] and 0 <= o["calibration_cov"]["max_relative_error"] < 1e-6, o
+print("upload: calibration and covariance acknowledged, read back bit for bit, in use")
 PY
 
 if "$dss" upload-calibration --port "tcp:127.0.0.1:$port" "$work/bad.json" 2> "$work/local.err"; then exit 1; fi
@@ -54,7 +57,8 @@ import json, sys
 o = json.loads(open(sys.argv[1]).read()); r = json.load(open(sys.argv[2]))
 assert o["ack"] is False and o["nak"] and o["field"] == "dt_s", o
 assert o["in_use"] == r["calibration"] and not o["verified"], o
-print(f"bad upload: NAK ({o['nak']}, field {o['field']}), calibration unchanged")
+assert o["calibration_cov_in_use"] and not o["calibration_cov_sent"], o
+print(f"bad upload: NAK ({o['nak']}, field {o['field']}), calibration and covariance unchanged")
 PY
 }
 check_nak
@@ -64,4 +68,16 @@ stop_fw
 start_fw
 if "$dss" upload-calibration --port "tcp:127.0.0.1:$port" --no-local-check "$work/bad.json" > "$work/nak.out" 2>/dev/null; then exit 1; fi
 check_nak
-echo "cli_upload_test: ok (the calibration survived a restart)"
+# A calibration without a covariance replaces both: the old covariance is not the new one's.
+"$py" - "$work/result.json" "$work/plain.json" <<'PY'
+import json, sys
+json.dump({"calibration": json.load(open(sys.argv[1]))["calibration"]}, open(sys.argv[2], "w"))
+PY
+"$dss" upload-calibration --port "tcp:127.0.0.1:$port" "$work/plain.json" > "$work/plain.out"
+"$py" - "$work/plain.out" <<'PY'
+import json, sys
+o = json.loads(open(sys.argv[1]).read())
+assert o["verified"] and not o["calibration_cov_sent"] and not o["calibration_cov_in_use"], o
+print("plain upload: the covariance is cleared with the new calibration")
+PY
+echo "cli_upload_test: ok (the calibration and its covariance survived a restart)"

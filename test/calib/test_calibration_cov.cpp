@@ -10,6 +10,8 @@
 #include "calib/calibrate.hpp"
 #include "calib/result_json.hpp"
 #include "core/calibration_covariance.hpp"
+#include "host/calibration_settings.hpp"
+#include "protocol/calibration_cov_config.hpp"
 #include "core/geodesy.hpp"
 #include "fix/fix_pipeline.hpp"
 #include "sim/catalog_sky.hpp"
@@ -202,4 +204,45 @@ TEST(CalibrationCovariance, CalibrateWritesTheFullCovarianceWithHeldPriors) {
   EXPECT_EQ(j["calibration_cov"]["names"][6], "dt_s");
   EXPECT_EQ(j["calibration_cov"]["matrix"].size(), 14u);
   EXPECT_DOUBLE_EQ(j["calibration_cov"]["matrix"][6][6].get<double>(), 0.05 * 0.05);
+}
+
+// What dss upload-calibration sends for a dss calibrate result: the float factor L of
+// SET_CALIBRATION_COV, whose L L^T (as the firmware computes it) is the 14 x 14 to 1e-6 of the
+// standard deviations, a held parameter without a prior a zero row; an indefinite matrix is
+// refused rather than rounded into something else.
+TEST(CalibrationCovariance, FirmwareFactorReproducesACalibrateResult) {
+  std::mt19937_64 rng(12);
+  calib::synth::CampaignSpec spec;
+  spec.frames_per_orientation = 2;
+  spec.truth = calib::synth::typical_errors();
+  const calib::Campaign c = calib::synth::make_campaign(spec, rng);
+  calib::CalibrationOptions o;
+  o.fit = calib::all_params();
+  o.fit[calib::kDt] = o.fit[calib::kDphi] = false;
+  o.held_prior_sigma[calib::kDt] = 0.05;  // dphi held with no prior: variance 0
+  calib::CalibrationResult r;
+  std::string error;
+  ASSERT_TRUE(calib::calibrate(c, calib::CalibrationParams{}, o, r, error)) << error;
+  protocol::CalibrationCovSettings f;
+  double max_error = 1.0;
+  ASSERT_EQ(host::calibration_cov_factor(r.calibration_cov, f, max_error), "");
+  EXPECT_LT(max_error, 1e-6);
+  EXPECT_EQ(f.present, 1);
+  for (int j = 0; j <= calib::kDphi; ++j) EXPECT_EQ(f.factor[protocol::cov_factor_index(calib::kDphi, j)], 0.0f);
+  const CalibrationCovMatrix back = protocol::calibration_cov_of(f).p;
+  for (int i = 0; i < kCalibrationParams; ++i)
+    EXPECT_NEAR(std::sqrt(back(i, i)), std::sqrt(r.calibration_cov(i, i)), 1e-6 * std::sqrt(r.calibration_cov(i, i)) + 1e-30);
+  // Every entry is within the firmware's range: the payloads are accepted as they are.
+  std::uint8_t bytes[512];
+  protocol::CalibrationCovSettings parsed;
+  EXPECT_TRUE(protocol::read_calibration_cov(bytes, protocol::write_calibration_cov(f, bytes, sizeof bytes), parsed));
+
+  CalibrationCovMatrix indef = CalibrationCovMatrix::Zero();
+  indef.diagonal().setConstant(1e-10);
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      if (a != b) indef(a, b) = -0.6e-10;
+  protocol::CalibrationCovSettings untouched;
+  EXPECT_NE(host::calibration_cov_factor(indef, untouched, max_error), "");
+  EXPECT_EQ(untouched.present, 0);
 }

@@ -130,7 +130,7 @@ TEST(Commands, LengthUnknownIdAndTime) {
   Bytes p = payload_of(EopSettings{});
   p.pop_back();
   EXPECT_EQ(apply_command(frame_of(kCmdSetEop, p), current, next).reason, NakReason::kBadLength);
-  EXPECT_EQ(apply_command(frame_of(0x1D, {}), current, next).reason, NakReason::kUnknownCommand);
+  EXPECT_EQ(apply_command(frame_of(0x1B, {}), current, next).reason, NakReason::kUnknownCommand);
   EXPECT_EQ(apply_command(frame_of(kCmdGetSettings, {1}), current, next).reason,
             NakReason::kBadLength);
   EXPECT_TRUE(apply_command(frame_of(kCmdGetSettings, {}), current, next).send_settings);

@@ -1,4 +1,5 @@
-add_executable(dss_settings_tests test_settings_store.cpp test_settings_migration.cpp)
+add_executable(dss_settings_tests test_settings_store.cpp test_settings_migration.cpp
+  test_settings_extension.cpp)
 target_link_libraries(dss_settings_tests PRIVATE dss_settings dss_hal_fake dss_hal_posix
   GTest::gtest_main dss_warnings)
 gtest_discover_tests(dss_settings_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

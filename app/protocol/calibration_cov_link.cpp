@@ -1,0 +1,132 @@
+#include "protocol/calibration_cov_link.hpp"
+
+#include "protocol/byte_io.hpp"
+
+namespace dss::protocol {
+
+namespace {
+
+std::size_t part_payload_size(int part) { return 1 + 4 * static_cast<std::size_t>(kCovPartEntries[part]); }
+
+// The first field of `c` outside its range (the group's field list: 0 present, 1 + k entry k),
+// -1 when all are in range; `not_finite` tells which kind.
+int first_bad_field(const CalibrationCovSettings& c, bool& not_finite) {
+  std::uint8_t bytes[encoded_size<CalibrationCovSettings>()];
+  const std::size_t n = write_calibration_cov(c, bytes, sizeof bytes);
+  CalibrationCovSettings check;
+  ByteReader r(bytes, n);
+  FieldReader fr(r);
+  visit_fields(check, fr);
+  not_finite = fr.problem() == FieldReader::kNotFinite;
+  return fr.bad_field();
+}
+
+// Reads part `part`'s entries into `c` and range-checks the whole; on a bad entry fills `o`.
+bool read_part(const Frame& f, int part, CalibrationCovSettings& c, CommandOutcome& o) {
+  ByteReader r(f.payload + 1, f.payload_size - 1);
+  for (int k = 0; k < kCovPartEntries[part]; ++k) c.factor[kCovPartFirst[part] + k] = r.f32();
+  bool not_finite = false;
+  const int bad = first_bad_field(c, not_finite);
+  if (bad < 0) return true;
+  o.reason = not_finite ? NakReason::kNotFinite : NakReason::kOutOfRange;
+  o.field = static_cast<std::uint8_t>(1 + (bad - 1) - kCovPartFirst[part]);
+  return false;
+}
+
+}  // namespace
+
+std::size_t encode_set_calibration_cov(const CalibrationCovSettings& c, int part, std::uint8_t* out,
+                                       std::size_t capacity) {
+  if (part < 0 || part >= kCovParts) return 0;
+  ByteWriter w(out, capacity);
+  w.u8(static_cast<std::uint8_t>(part));
+  for (int k = 0; k < kCovPartEntries[part]; ++k) w.f32(c.factor[kCovPartFirst[part] + k]);
+  return w.ok() ? w.size() : 0;
+}
+
+std::size_t encode_clear_calibration_cov(std::uint8_t* out, std::size_t capacity) {
+  ByteWriter w(out, capacity);
+  w.u8(kCovPartClear);
+  return w.ok() ? w.size() : 0;
+}
+
+CommandOutcome apply_set_calibration_cov(const Frame& f, const Settings& current,
+                                         CovUploadStaging& staging, Settings& next) {
+  CommandOutcome o;
+  if (f.payload_size < 1) {
+    o.reason = NakReason::kBadLength;
+    return o;
+  }
+  const std::uint8_t part = f.payload[0];
+  if (part > kCovPartClear) {
+    o.reason = NakReason::kOutOfRange;
+    o.field = 0;
+    return o;
+  }
+  const std::size_t want = part == kCovPartClear ? 1 : part_payload_size(part);
+  if (f.payload_size != want) {
+    o.reason = NakReason::kBadLength;
+    return o;
+  }
+  if (part == kCovPartClear) {
+    staging.has_first = false;
+    next = current;
+    next.calibration_cov = CalibrationCovSettings{};
+    o.settings_changed = true;
+    return o;
+  }
+  CalibrationCovSettings c;
+  c.present = 1;
+  if (part == 1) {
+    if (!staging.has_first) {
+      o.reason = NakReason::kInconsistent;
+      return o;
+    }
+    for (int k = 0; k < kCovPartEntries[0]; ++k) c.factor[k] = staging.first[k];
+  }
+  if (!read_part(f, part, c, o)) {
+    staging.has_first = false;
+    return o;
+  }
+  if (part == 0) {
+    for (int k = 0; k < kCovPartEntries[0]; ++k) staging.first[k] = c.factor[k];
+    staging.has_first = true;
+    return o;  // staged: nothing changes until part 1
+  }
+  next = current;
+  next.calibration_cov = c;  // the staging stays, so that a repeated part 1 is repeated, not refused
+  o.settings_changed = true;
+  return o;
+}
+
+std::size_t encode_calibration_cov_part(const CalibrationCovSettings& c, int part, std::uint8_t* out,
+                                        std::size_t capacity) {
+  if (part < 0 || part >= kCovParts) return 0;
+  ByteWriter w(out, capacity);
+  w.u8(static_cast<std::uint8_t>(part));
+  w.u8(c.present);
+  for (int k = 0; k < kCovPartEntries[part]; ++k) w.f32(c.factor[kCovPartFirst[part] + k]);
+  return w.ok() ? w.size() : 0;
+}
+
+bool CovReadback::add(const std::uint8_t* payload, std::size_t n) {
+  if (n < 2 || payload[0] >= kCovParts) return false;
+  const int part = payload[0];
+  if (n != 1 + part_payload_size(part)) return false;
+  ByteReader r(payload + 1, n - 1);
+  present_[part] = r.u8();
+  for (int k = 0; k < kCovPartEntries[part]; ++k) group_.factor[kCovPartFirst[part] + k] = r.f32();
+  seen_[part] = true;
+  return true;
+}
+
+bool CovReadback::result(CalibrationCovSettings& out) const {
+  if (!seen_[0] || !seen_[1] || present_[0] != present_[1]) return false;
+  CalibrationCovSettings c = group_;
+  c.present = present_[0];
+  std::uint8_t bytes[encoded_size<CalibrationCovSettings>()];
+  const std::size_t n = write_calibration_cov(c, bytes, sizeof bytes);
+  return read_calibration_cov(bytes, n, out);
+}
+
+}  // namespace dss::protocol
