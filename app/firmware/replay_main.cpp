@@ -3,7 +3,8 @@
 // one nanosecond of virtual time, and TIMER0 (25 MHz) counts 40 instructions per tick. Reports
 // the first ("cold": full astronomy reduction + the diurnal-aberration iteration) and the
 // following ("warm": Earth-rotation fast path, the steady state at 2 Hz) fixes of the same frame
-// stamped 0.5 s apart, then the stack high-water mark, on UART0; exits 0 when every fix is valid.
+// stamped 0.5 s apart, again with a calibration covariance configured (its term's cost), then
+// the stack high-water mark, on UART0; exits 0 when every fix is valid.
 #include <cmath>
 #include <cstdint>
 
@@ -54,6 +55,53 @@ bool load_frame(const char* path) {
   return ok;
 }
 
+// The fixes of the recorded frame under `settings`: the first (cold) and kWarmRuns more of the
+// same stars re-stamped 0.5 s apart (warm), timed in TIMER0 ticks.
+struct FixTimes {
+  std::uint64_t cold_ticks = 0, warm_min = UINT64_MAX, warm_max = 0;
+  protocol::FixMessage first;  // the frame at its own time
+  bool all_valid = true;
+};
+
+FixTimes time_fixes(const protocol::Settings& settings) {
+  constexpr int kWarmRuns = 8;
+  g_engine.configure(settings);
+  firmware::InclinometerSample incl;
+  incl.x_rad = g_frame.x_deg * kRadPerDeg;
+  incl.y_rad = g_frame.y_deg * kRadPerDeg;
+  incl.temp_c = g_frame.temp_c;
+  FixTimes t;
+  for (int run = 0; run <= kWarmRuns; ++run) {
+    st16rt::TrackerResult r = g_frame.tracker;
+    r.t_exposure_us += 500000LL * run;
+    protocol::FixMessage fix;
+    const std::uint64_t t0 = g_clock.now_ticks();
+    const bool got = g_engine.add_frame(r, incl, firmware::FrameConditions{}, fix);
+    const std::uint64_t dt = g_clock.now_ticks() - t0;
+    t.all_valid = t.all_valid && got && (fix.flags & protocol::kFixValid);
+    if (run == 0) {
+      t.cold_ticks = dt;
+      t.first = fix;
+      continue;
+    }
+    if (dt < t.warm_min) t.warm_min = dt;
+    if (dt > t.warm_max) t.warm_max = dt;
+  }
+  return t;
+}
+
+// A calibration covariance of a short campaign's size (diagonal factor: the term's cost does not
+// depend on the values).
+protocol::Settings with_calibration_cov() {
+  constexpr double kSigma[protocol::kCovParams] = {5e-6, 5e-6, 8e-6, 5e-6, 5e-6, 8e-6, 0.05,
+                                                   2e-6, 1e-4, 1e-4, 2e-5, 2e-5, 2e-7, 2e-7};
+  protocol::Settings s;
+  s.calibration_cov.present = 1;
+  for (int i = 0; i < protocol::kCovParams; ++i)
+    s.calibration_cov.factor[protocol::cov_factor_index(i, i)] = static_cast<float>(kSigma[i]);
+  return s;
+}
+
 }  // namespace
 
 int main() {
@@ -70,32 +118,11 @@ int main() {
     put("replay: cannot read the recorded frame (frame=PATH)\n");
     return 2;
   }
-  g_engine.configure(protocol::Settings{});
-  firmware::InclinometerSample incl;
-  incl.x_rad = g_frame.x_deg * kRadPerDeg;
-  incl.y_rad = g_frame.y_deg * kRadPerDeg;
-  incl.temp_c = g_frame.temp_c;
-  const firmware::FrameConditions cond{};
-  protocol::FixMessage fix, first;
-  constexpr int kWarmRuns = 8;
-  std::uint64_t cold_ticks = 0, warm_min = UINT64_MAX, warm_max = 0;
-  bool all_valid = true;
-  for (int run = 0; run <= kWarmRuns; ++run) {
-    st16rt::TrackerResult r = g_frame.tracker;
-    r.t_exposure_us += 500000LL * run;
-    const std::uint64_t t0 = g_clock.now_ticks();
-    const bool got = g_engine.add_frame(r, incl, cond, fix);
-    const std::uint64_t dt = g_clock.now_ticks() - t0;
-    all_valid = all_valid && got && (fix.flags & protocol::kFixValid);
-    if (run == 0) {
-      cold_ticks = dt;
-      first = fix;  // the frame at its own time (later runs re-stamp the same stars)
-    }
-    else {
-      if (dt < warm_min) warm_min = dt;
-      if (dt > warm_max) warm_max = dt;
-    }
-  }
+  const FixTimes plain = time_fixes(protocol::Settings{});
+  const firmware::FixEngineCounters plain_counters = g_engine.counters();
+  const FixTimes cov = time_fixes(with_calibration_cov());
+  const protocol::FixMessage& first = plain.first;
+  const bool all_valid = plain.all_valid && cov.all_valid;
   // The NMEA sentences of that fix (all four), timed like the solve.
   protocol::NmeaSettings nmea;
   nmea.enabled = 1;
@@ -114,11 +141,17 @@ int main() {
   put(" sigma_geo_m=");
   put_int(std::llround(first.sigma_geo_m));
   put(" cold_instructions=");
-  put_int(static_cast<std::int64_t>(cold_ticks * 40u));
+  put_int(static_cast<std::int64_t>(plain.cold_ticks * 40u));
   put(" warm_instructions=");
-  put_int(static_cast<std::int64_t>(warm_min * 40u));
+  put_int(static_cast<std::int64_t>(plain.warm_min * 40u));
   put("-");
-  put_int(static_cast<std::int64_t>(warm_max * 40u));
+  put_int(static_cast<std::int64_t>(plain.warm_max * 40u));
+  put(" warm_cov_instructions=");
+  put_int(static_cast<std::int64_t>(cov.warm_min * 40u));
+  put("-");
+  put_int(static_cast<std::int64_t>(cov.warm_max * 40u));
+  put(" sigma_geo_cov_m=");
+  put_int(std::llround(cov.first.sigma_geo_m));
   put(" nmea_instructions=");
   put_int(static_cast<std::int64_t>(nmea_ticks * 40u));
   put(" nmea_chars=");
@@ -126,9 +159,9 @@ int main() {
   put(" stack_used_bytes=");
   put_int(dss_stack_size_bytes() - dss_stack_unused_bytes());
   put(" astro_full=");
-  put_int(g_engine.counters().astro_full);
+  put_int(plain_counters.astro_full);
   put(" astro_fast=");
-  put_int(g_engine.counters().astro_fast);
+  put_int(plain_counters.astro_fast);
   put("\n");
   return all_valid ? 0 : 1;
 }
