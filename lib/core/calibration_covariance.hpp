@@ -7,7 +7,8 @@
 // down with the number of frames.
 //
 //   inclinometer parameters: d g_F* = K (sum_k G_k) C_SA d g_A   (K = solve_sensitivity, G_k of
-//     eq. 46), with d g_A / d c by central differences of the measurement model itself;
+//     eq. 46), with d g_A / d c differentiated stage by stage of the measurement model (eq. 56,
+//     7, 53, 6: analytic; the tests hold it to central differences of the whole model);
 //   dt: the stars turn about the body's axis, and g_F* with them: d g_F* / d dt = -w z_F x g_F*;
 //   dphi: the reported latitude moves by dphi; its column is the equivalent tilt -north of g_F*
 //     (d lat = -north . dg, covariance.hpp), so that the projection of eq. 49-52 carries it.

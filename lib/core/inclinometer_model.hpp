@@ -45,6 +45,16 @@ double temperature_corrected_angle(double theta_raw_rad, double temp_c, double s
 Status gravity_a_from_reading(const InclinometerReading& reading,
                               const InclinometerCalibration& cal, Vec3& g_a);
 
+// The chain's stages, which gravity_a_from_reading composes (its derivatives in
+// calibration_covariance.cpp move one stage at a time):
+//   axis 0 = x, 1 = y: the corrected angle (eq. 56), its nominal normal (eq. 7), the axis's
+//   misalignment vector (eq. 53); and eq. 6 from the two mounted normals.
+double corrected_angle(int axis, const InclinometerReading& reading, const InclinometerCalibration& cal);
+Vec3 nominal_normal(int axis, double theta_rad);
+const Vec3& misalignment(int axis, const InclinometerCalibration& cal);
+bool angle_in_domain(double theta_rad);  // finite and |theta| <= kMaxTiltAngleRad
+Status gravity_a_from_normals(const Vec3& n_x, const Vec3& n_y, Vec3& g_a);
+
 // eq. 11: beta = asin(g_x), gamma = atan(g_y / g_z) (atan2 form), and C_AL = R1(gamma) R2(beta)
 // (eq. 9) so that g_A = C_AL [0, 0, -1].
 struct TiltAngles {

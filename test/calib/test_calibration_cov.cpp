@@ -246,3 +246,45 @@ TEST(CalibrationCovariance, FirmwareFactorReproducesACalibrateResult) {
   EXPECT_NE(host::calibration_cov_factor(indef, untouched, max_error), "");
   EXPECT_EQ(untouched.present, 0);
 }
+
+// The inclinometer columns are analytic (rotation vector, eq. 56's linear parameters, eq. 6's
+// normalisation); central differences of the whole measurement model must agree, for zero,
+// typical and large misalignments, tilts and temperatures away from T_cal.
+TEST(CalibrationCovariance, InclinometerJacobianIsTheModelsOwnDerivative) {
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 30; ++trial) {
+    InclinometerCalibration cal;
+    const double r_size = trial < 5 ? 0.0 : trial < 20 ? 1e-4 : 0.1;
+    cal.r_x_rad = r_size * Vec3(u(rng), u(rng), u(rng));
+    cal.r_y_rad = r_size * Vec3(u(rng), u(rng), u(rng));
+    for (int a = 0; a < 2; ++a) {
+      cal.scale[a] = 1.0 + 0.01 * u(rng);
+      cal.k_scale_per_c[a] = 1e-4 * u(rng);
+      cal.k_zero_rad_per_c[a] = 1e-5 * u(rng);
+    }
+    InclinometerReading reading{0.3 * u(rng), 0.3 * u(rng), 20.0 + 15.0 * u(rng)};
+    CalibrationJacobian analytic;
+    ASSERT_EQ(inclinometer_jacobian(reading, cal, analytic), Status::kOk);
+    const double step[kCalibrationParams] = {1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 0, 0,
+                                             1e-6, 1e-6, 1e-6, 1e-6, 1e-7, 1e-7};
+    for (int k = 0; k < kCalibrationParams; ++k) {
+      if (step[k] == 0.0) {
+        EXPECT_EQ(analytic.col(k).norm(), 0.0);
+        continue;
+      }
+      auto moved = [&](double by) {
+        InclinometerCalibration c = cal;
+        double* p = k < 3 ? &c.r_x_rad(k) : k < 6 ? &c.r_y_rad(k - 3)
+                  : k < 10 ? &c.scale[k - 8] : k < 12 ? &c.k_scale_per_c[k - 10] : &c.k_zero_rad_per_c[k - 12];
+        *p += by;
+        Vec3 g;
+        EXPECT_EQ(gravity_a_from_reading(reading, c, g), Status::kOk);
+        return g;
+      };
+      const Vec3 numeric = (moved(step[k]) - moved(-step[k])) / (2.0 * step[k]);
+      EXPECT_LE((analytic.col(k) - numeric).norm(), 1e-6 * (1.0 + numeric.norm()))
+          << "trial " << trial << " column " << k << ": " << analytic.col(k).transpose() << " vs " << numeric.transpose();
+    }
+  }
+}
