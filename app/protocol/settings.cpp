@@ -24,20 +24,35 @@ bool settings_consistent(const Settings& s) {
          !(airless && s.atmosphere.pressure_hpa > 0.0) && (on_earth || s.nmea.enabled == 0);
 }
 
-std::size_t write_settings(const Settings& s, std::uint8_t* out, std::size_t capacity) {
-  Settings copy = s;
+namespace {
+
+// A field list's bytes, and their parse with every field in range and nothing left over.
+template <class Group>
+std::size_t write_fields(const Group& g, std::uint8_t* out, std::size_t capacity) {
+  Group copy = g;
   ByteWriter w(out, capacity);
   FieldWriter fw(w);
   visit_fields(copy, fw);
   return w.ok() ? w.size() : 0;
 }
 
-bool read_settings(const std::uint8_t* data, std::size_t n, Settings& out) {
-  Settings s;
+template <class Group>
+bool read_fields(const std::uint8_t* data, std::size_t n, Group& g) {
   ByteReader r(data, n);
   FieldReader fr(r);
-  visit_fields(s, fr);
-  if (!r.done() || fr.problem() != FieldReader::kFine || !settings_consistent(s)) return false;
+  visit_fields(g, fr);
+  return r.done() && fr.problem() == FieldReader::kFine;
+}
+
+}  // namespace
+
+std::size_t write_settings(const Settings& s, std::uint8_t* out, std::size_t capacity) {
+  return write_fields(s, out, capacity);
+}
+
+bool read_settings(const std::uint8_t* data, std::size_t n, Settings& out) {
+  Settings s;
+  if (!read_fields(data, n, s) || !settings_consistent(s)) return false;
   out = s;
   return true;
 }
@@ -71,19 +86,12 @@ bool calibration_cov_consistent(const CalibrationCovSettings& c) {
 
 std::size_t write_calibration_cov(const CalibrationCovSettings& c, std::uint8_t* out,
                                   std::size_t capacity) {
-  CalibrationCovSettings copy = c;
-  ByteWriter w(out, capacity);
-  FieldWriter fw(w);
-  visit_fields(copy, fw);
-  return w.ok() ? w.size() : 0;
+  return write_fields(c, out, capacity);
 }
 
 bool read_calibration_cov(const std::uint8_t* data, std::size_t n, CalibrationCovSettings& out) {
   CalibrationCovSettings c;
-  ByteReader r(data, n);
-  FieldReader fr(r);
-  visit_fields(c, fr);
-  if (!r.done() || fr.problem() != FieldReader::kFine || !calibration_cov_consistent(c)) return false;
+  if (!read_fields(data, n, c) || !calibration_cov_consistent(c)) return false;
   out = c;
   return true;
 }

@@ -166,10 +166,12 @@ TEST(CalibrationCovariance, ValidityRefusesWhatIsNoCovariance) {
   EXPECT_EQ(pipe.configure(pc), Status::kInvalidInput);
 }
 
-// dss calibrate's 14 x 14: the fitted block is the fit's covariance, held dt and dphi carry their
-// prior variance and the fit's response to them, and the JSON writes it in kParamNames order.
-TEST(CalibrationCovariance, CalibrateWritesTheFullCovarianceWithHeldPriors) {
-  std::mt19937_64 rng(11);
+namespace {
+
+// The strapdown campaign of the calibration tests (2 frames per orientation) fitted with dt and
+// dphi held at the given prior sigmas (0: no prior).
+bool calibrate_held(std::uint64_t seed, double dt_sigma_s, double dphi_sigma_rad, calib::CalibrationResult& r) {
+  std::mt19937_64 rng(seed);
   calib::synth::CampaignSpec spec;
   spec.frames_per_orientation = 2;
   spec.truth = calib::synth::typical_errors();
@@ -177,11 +179,21 @@ TEST(CalibrationCovariance, CalibrateWritesTheFullCovarianceWithHeldPriors) {
   calib::CalibrationOptions o;
   o.fit = calib::all_params();
   o.fit[calib::kDt] = o.fit[calib::kDphi] = false;
-  o.held_prior_sigma[calib::kDt] = 0.05;
-  o.held_prior_sigma[calib::kDphi] = 1e-6;
-  calib::CalibrationResult r;
+  o.held_prior_sigma[calib::kDt] = dt_sigma_s;
+  o.held_prior_sigma[calib::kDphi] = dphi_sigma_rad;
   std::string error;
-  ASSERT_TRUE(calib::calibrate(c, calib::CalibrationParams{}, o, r, error)) << error;
+  const bool ok = calib::calibrate(c, calib::CalibrationParams{}, o, r, error);
+  EXPECT_TRUE(ok) << error;
+  return ok;
+}
+
+}  // namespace
+
+// dss calibrate's 14 x 14: the fitted block is the fit's covariance, held dt and dphi carry their
+// prior variance and the fit's response to them, and the JSON writes it in kParamNames order.
+TEST(CalibrationCovariance, CalibrateWritesTheFullCovarianceWithHeldPriors) {
+  calib::CalibrationResult r;
+  ASSERT_TRUE(calibrate_held(11, 0.05, 1e-6, r));
   EXPECT_TRUE(r.calibration_cov_error.empty()) << r.calibration_cov_error;
   EXPECT_EQ(calibration_cov_valid(r.calibration_cov), Status::kOk);
   EXPECT_DOUBLE_EQ(r.calibration_cov(calib::kDt, calib::kDt), 0.05 * 0.05);
@@ -211,18 +223,8 @@ TEST(CalibrationCovariance, CalibrateWritesTheFullCovarianceWithHeldPriors) {
 // standard deviations, a held parameter without a prior a zero row; an indefinite matrix is
 // refused rather than rounded into something else.
 TEST(CalibrationCovariance, FirmwareFactorReproducesACalibrateResult) {
-  std::mt19937_64 rng(12);
-  calib::synth::CampaignSpec spec;
-  spec.frames_per_orientation = 2;
-  spec.truth = calib::synth::typical_errors();
-  const calib::Campaign c = calib::synth::make_campaign(spec, rng);
-  calib::CalibrationOptions o;
-  o.fit = calib::all_params();
-  o.fit[calib::kDt] = o.fit[calib::kDphi] = false;
-  o.held_prior_sigma[calib::kDt] = 0.05;  // dphi held with no prior: variance 0
   calib::CalibrationResult r;
-  std::string error;
-  ASSERT_TRUE(calib::calibrate(c, calib::CalibrationParams{}, o, r, error)) << error;
+  ASSERT_TRUE(calibrate_held(12, 0.05, 0.0, r));  // dphi held with no prior: variance 0
   protocol::CalibrationCovSettings f;
   double max_error = 1.0;
   ASSERT_EQ(host::calibration_cov_factor(r.calibration_cov, f, max_error), "");
