@@ -1,10 +1,11 @@
 // The firmware's fix engine and `dss solve` run one pipeline: the same frames (single and pooled,
-// clean and with faults) through both give the same fixes (<= 1e-9 rad, the same validity and
-// integrity), with the 2000B nutation, the on-board catalog (stars the firmware table holds,
+// clean and with faults, with and without a calibration covariance) through both give the same
+// fixes (<= 1e-9 rad, the same validity and integrity, sigma_geo and protection level), with the 2000B nutation, the on-board catalog (stars the firmware table holds,
 // looked up by id on both sides) and the fast path pinned to the firmware's.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <random>
@@ -18,6 +19,7 @@
 #include "fault_scene.hpp"
 #include "fix/integrity.hpp"
 #include "firmware/fix_engine.hpp"
+#include "protocol/calibration_cov_config.hpp"
 
 using namespace dss;
 
@@ -76,7 +78,37 @@ std::vector<Frame> frames_with_faults(int n, std::uint64_t seed) {
   return out;
 }
 
-std::vector<nlohmann::json> run_dss_solve(const std::vector<std::string>& lines, int batch) {
+// A calibration covariance of a short campaign's size with correlations of both signs, as the
+// firmware's float factor.
+protocol::CalibrationCovSettings campaign_covariance() {
+  constexpr double kSigma[protocol::kCovParams] = {5e-6, 5e-6, 8e-6, 5e-6, 5e-6, 8e-6, 0.05,
+                                                   2e-6, 1e-4, 1e-4, 2e-5, 2e-5, 2e-7, 2e-7};
+  protocol::CalibrationCovSettings c;
+  c.present = 1;
+  for (int i = 0; i < protocol::kCovParams; ++i)
+    for (int j = 0; j <= i; ++j)
+      c.factor[protocol::cov_factor_index(i, j)] =
+          static_cast<float>(4.0 * kSigma[i] * (j == i ? 0.8 : 0.3 * std::sin(1.0 + i * j)));
+  return c;
+}
+
+// The same covariance as the configuration's "calibration_cov" (L L^T written out in full).
+std::string config_with(const protocol::CalibrationCovSettings& c) {
+  const CalibrationCovariance p = protocol::calibration_cov_of(c);
+  nlohmann::json names = nlohmann::json::array(), matrix = nlohmann::json::array();
+  for (int i = 0; i < kCalibrationParams; ++i) {
+    names.push_back(std::string(kCalibrationParamNames[static_cast<std::size_t>(i)]));
+    nlohmann::json row = nlohmann::json::array();
+    for (int j = 0; j < kCalibrationParams; ++j) row.push_back(p.p(i, j));
+    matrix.push_back(row);
+  }
+  const std::string path = ::testing::TempDir() + "one_pipeline_config.json";
+  std::ofstream(path) << nlohmann::json{{"calibration_cov", {{"names", names}, {"matrix", matrix}}}}.dump();
+  return path;
+}
+
+std::vector<nlohmann::json> run_dss_solve(const std::vector<std::string>& lines, int batch,
+                                          const std::string& config = "") {
   const std::string dir = ::testing::TempDir();
   const std::string log = dir + "one_pipeline.jsonl", out = dir + "one_pipeline.out";
   {
@@ -84,7 +116,8 @@ std::vector<nlohmann::json> run_dss_solve(const std::vector<std::string>& lines,
     for (const auto& l : lines) f << l << "\n";
   }
   const std::string cmd = std::string(DSS_BINARY) + " solve --nutation 2000b --fast-path-max-s 60 --log " +
-                          log + " --batch " + std::to_string(batch) + " > " + out + " 2>/dev/null";
+                          log + " --batch " + std::to_string(batch) + (config.empty() ? "" : " --config " + config) +
+                          " > " + out + " 2>/dev/null";
   // Exit status 1 when a faulty frame gives no valid fix (docs/host-inputs.md); never worse.
   const int status = std::system(cmd.c_str());
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) <= 1) << cmd;
@@ -94,12 +127,16 @@ std::vector<nlohmann::json> run_dss_solve(const std::vector<std::string>& lines,
   return fixes;
 }
 
-void compare(int pool, std::uint64_t seed) {
+// `with_cov`: both sides also carry the same calibration covariance (the firmware as its
+// settings factor, dss solve as the configuration's matrix), so that sigma_geo and the
+// protection level include its term.
+void compare(int pool, std::uint64_t seed, bool with_cov = false) {
   std::vector<Frame> frames = frames_with_faults(4 * pool * 3, seed);
   std::vector<std::string> lines;
   for (Frame& f : frames) lines.push_back(log_line(f));
   protocol::Settings settings;
   settings.batch.frames_per_fix = static_cast<std::uint8_t>(pool);
+  if (with_cov) settings.calibration_cov = campaign_covariance();
   firmware::FixEngine engine;
   engine.configure(settings);
   std::vector<protocol::FixMessage> fw;
@@ -111,7 +148,8 @@ void compare(int pool, std::uint64_t seed) {
       fw_integrity.push_back(engine.last_integrity());
     }
   }
-  const std::vector<nlohmann::json> host = run_dss_solve(lines, pool);
+  const std::vector<nlohmann::json> host =
+      run_dss_solve(lines, pool, with_cov ? config_with(settings.calibration_cov) : "");
   ASSERT_EQ(fw.size(), host.size());
   int valid = 0, refused = 0;
   for (std::size_t i = 0; i < fw.size(); ++i) {
@@ -148,6 +186,11 @@ void compare(int pool, std::uint64_t seed) {
 }  // namespace
 
 TEST(OnePipeline, SingleFramesWithAndWithoutFaultsGiveTheSameFixes) { compare(1, 11); }
+
+TEST(OnePipeline, CalibrationCovarianceGivesTheSameSigmaOnBothSides) {
+  compare(1, 13, true);
+  compare(4, 14, true);
+}
 
 TEST(OnePipeline, PooledFramesWithAndWithoutFaultsGiveTheSameFixes) { compare(4, 12); }
 
