@@ -343,6 +343,7 @@ class Superloop {
                              : e == FrameError::kBadVersion ? NakReason::kBadVersion
                                                             : NakReason::kBadFraming;
     const bool hdr = rx_.raw_header_available();
+    cov_staging_.has_first = false;  // a refused frame, like a refused command, ends an upload
     send_nak(hdr ? rx_.raw_message_id() : 0xFF, hdr ? rx_.raw_sequence() : 0xFFFF, reason, 0xFF);
   }
 
@@ -379,13 +380,23 @@ class Superloop {
     send_ack(f.message_id, f.sequence);
   }
 
-  // GET_SETTINGS: the record, then the covariance's two parts (PROTOCOL.md, 0x05 and 0x08).
+  // GET_SETTINGS: the record, then the covariance's two parts (PROTOCOL.md, 0x05 and 0x08), all
+  // three or none: a reply without its parts would read as "no covariance". None when the
+  // transmit queue lacks room for all of them (counted as dropped; the host asks again).
   void send_settings() {
     using namespace protocol;
+    constexpr std::size_t kReplyWire = wire_size(encoded_size<Settings>()) + 2 * wire_size(kCovPartPayloadMax);
+    if (tx_.free() < kReplyWire) {
+      counters_.link_tx_dropped += static_cast<std::uint32_t>(1 + kCovParts);
+      return;
+    }
     std::uint8_t p[kMaxPayload];
     send_frame(kMsgSettings, p, write_settings(settings_, p, sizeof p));
     for (int part = 0; part < kCovParts; ++part)
       send_frame(kMsgCalibrationCov, p, encode_calibration_cov_part(settings_.calibration_cov, part, p, sizeof p));
+  }
+  static constexpr std::size_t wire_size(std::size_t payload) {
+    return protocol::cobs_max_encoded_size(protocol::kHeaderSize + payload + protocol::kCrcSize) + 1;
   }
 
   protocol::SensorState sensor_state(bool seen, std::uint64_t last_us, std::uint64_t silent_us,
@@ -467,7 +478,8 @@ class Superloop {
   // Room for a SETTINGS reply, a STATUS, a FIX and its INTEGRITY and the ACKs of a burst of
   // commands queued in one step, while the UART drains 11.5 bytes per ms.
   static constexpr std::size_t kLinkTxQueueBytes = 2048;
-  static_assert(kLinkTxQueueBytes >= 4 * protocol::kMaxWireSize, "a settings reply and a fix with room to spare");
+  static_assert(kLinkTxQueueBytes >= 4 * protocol::kMaxWireSize,
+                "a settings reply (SETTINGS and the two covariance parts) and a fix with room to spare");
   static_assert(protocol::kCovPartPayloadMax <= protocol::kMaxPayload);
   TxQueue<kLinkTxQueueBytes> tx_;
   NmeaPort* nmea_port_ = nullptr;

@@ -37,6 +37,7 @@ class TxQueue {
   }
 
   std::size_t size() const { return size_; }
+  std::size_t free() const { return Capacity - size_; }
   void clear() { head_ = size_ = 0; }
 
  private:

@@ -149,6 +149,11 @@ std::string calibration_cov_factor(const CalibrationCovMatrix& p, protocol::Cali
     for (int j = 0; j < kCalibrationParams; ++j)
       if (const double scale = sd(i) * sd(j); scale > 0.0)
         max_error = std::max(max_error, std::fabs(back(i, j) - p(i, j)) / scale);
+  std::uint8_t bytes[protocol::encoded_size<protocol::CalibrationCovSettings>()];
+  protocol::CalibrationCovSettings parsed;
+  if (!protocol::read_calibration_cov(bytes, protocol::write_calibration_cov(f, bytes, sizeof bytes), parsed))
+    return "calibration_cov.matrix: a float entry of its factor lies beyond the firmware's range (a variance "
+           "at its half-range squared rounds past it)";
   if (max_error > 1e-6) {
     char buf[160];
     std::snprintf(buf, sizeof buf,

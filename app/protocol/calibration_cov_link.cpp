@@ -1,6 +1,7 @@
 #include "protocol/calibration_cov_link.hpp"
 
 #include "protocol/byte_io.hpp"
+#include "protocol/crc32c.hpp"
 
 namespace dss::protocol {
 
@@ -52,6 +53,9 @@ std::size_t encode_clear_calibration_cov(std::uint8_t* out, std::size_t capacity
 
 CommandOutcome apply_set_calibration_cov(const Frame& f, const Settings& current,
                                          CovUploadStaging& staging, Settings& next) {
+  // Whatever this command is, a staged part 0 survives it only as part of an accepted part 1.
+  const bool had_first = staging.has_first;
+  staging.has_first = false;
   CommandOutcome o;
   if (f.payload_size < 1) {
     o.reason = NakReason::kBadLength;
@@ -63,38 +67,35 @@ CommandOutcome apply_set_calibration_cov(const Frame& f, const Settings& current
     o.field = 0;
     return o;
   }
-  const std::size_t want = part == kCovPartClear ? 1 : part_payload_size(part);
-  if (f.payload_size != want) {
+  if (f.payload_size != (part == kCovPartClear ? 1 : part_payload_size(part))) {
     o.reason = NakReason::kBadLength;
     return o;
   }
   if (part == kCovPartClear) {
-    staging.has_first = false;
     next = current;
     next.calibration_cov = CalibrationCovSettings{};
     o.settings_changed = true;
     return o;
   }
-  CalibrationCovSettings c;
-  c.present = 1;
-  if (part == 1) {
-    if (!staging.has_first) {
-      o.reason = NakReason::kInconsistent;
-      return o;
-    }
-    for (int k = 0; k < kCovPartEntries[0]; ++k) c.factor[k] = staging.first[k];
-  }
-  if (!read_part(f, part, c, o)) {
-    staging.has_first = false;
+  const std::uint32_t payload_crc = crc32c(f.payload, f.payload_size);
+  if (part == 1 && (!had_first || (staging.completed && payload_crc != staging.completed_part1_crc))) {
+    o.reason = NakReason::kInconsistent;
     return o;
   }
+  CalibrationCovSettings c;
+  c.present = 1;
+  if (part == 1)
+    for (int k = 0; k < kCovPartEntries[0]; ++k) c.factor[k] = staging.first[k];
+  if (!read_part(f, part, c, o)) return o;
+  staging.has_first = true;  // part 0 staged, or kept so that a repeated part 1 repeats the upload
+  staging.completed = part == 1;
+  staging.completed_part1_crc = payload_crc;
   if (part == 0) {
     for (int k = 0; k < kCovPartEntries[0]; ++k) staging.first[k] = c.factor[k];
-    staging.has_first = true;
-    return o;  // staged: nothing changes until part 1
+    return o;  // nothing changes until part 1
   }
   next = current;
-  next.calibration_cov = c;  // the staging stays, so that a repeated part 1 is repeated, not refused
+  next.calibration_cov = c;
   o.settings_changed = true;
   return o;
 }

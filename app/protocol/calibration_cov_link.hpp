@@ -19,10 +19,15 @@ inline constexpr int kCovPartFirst[kCovParts] = {0, 53};
 inline constexpr std::uint8_t kCovPartClear = 2;
 static_assert(kCovPartEntries[0] + kCovPartEntries[1] == kCovFactorEntries);
 
-// Part 0 of an upload, kept until part 1 completes it. Any other command discards it.
+// Part 0 of an upload, kept until part 1 completes it. Any other command, or a refused one,
+// discards it.
 struct CovUploadStaging {
   bool has_first = false;
   float first[kCovPartEntries[0]] = {};
+  // After a completed upload: the part 1 that completed it, which alone may come again (its ACK
+  // lost); a different part 1 would pair the old part 0 with a new half.
+  bool completed = false;
+  std::uint32_t completed_part1_crc = 0;
 };
 
 // SET_CALIBRATION_COV payloads (host side): u8 part, then that part's entries as f32; the

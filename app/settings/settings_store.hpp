@@ -3,15 +3,16 @@
 //   u16 layout | u32 sequence | settings record of that layout (protocol/settings.hpp)
 // inside the block layer's CRC-32C record, and its extension for the calibration covariance
 // (block 2 for slot 0, block 3 for slot 1):
-//   u16 kExtensionFormat | u32 sequence (the slot's) | covariance group (write_calibration_cov).
+//   u16 kExtensionFormat | u32 CRC-32C of its slot's record (the layout, sequence and settings
+//   bytes above) | covariance group (write_calibration_cov).
 // save() writes the current layout; load() also reads every older layout, the groups it lacks
 // at their defaults (the migration: the next save stores the current layout); a newer layout
 // than this firmware knows counts as corrupt. save() always writes the slot NOT in use, with the
 // next sequence number (its extension first, its record last), and only then switches to it; so
 // a power cut during a write tears at most the slot being written, and load() falls back to the
-// other (older, intact) one. An extension whose sequence is not its slot's is a leftover of an
-// earlier save of that slot (or of a firmware without extensions): no covariance; one that fails
-// its CRC or its checks makes the slot corrupt. The extension is written on every save (present
+// other (older, intact) one. An extension that names another record is a leftover of an earlier
+// save of that slot (or of a firmware without extensions, or of a retried save): no covariance;
+// one that fails its CRC or its checks makes the slot corrupt. The extension is written on every save (present
 // or not) when the storage has its blocks. Loaded settings are range-checked like commands:
 // a record that passes its CRC but holds a value out of range is refused too. Sequence numbers
 // compare with serial-number arithmetic (wrap-safe). A storage of two blocks keeps settings
@@ -22,6 +23,7 @@
 
 #include "hal/block_storage.hpp"
 #include "protocol/byte_io.hpp"
+#include "protocol/crc32c.hpp"
 #include "protocol/settings.hpp"
 
 namespace dss::settings {
@@ -91,19 +93,20 @@ class SettingsStore {
   hal::StorageStatus save(const protocol::Settings& s) {
     const std::uint32_t seq = sequence_ + 1u == 0u ? 1u : sequence_ + 1u;  // 0 means "never saved"
     const std::uint32_t target = active_ == 0 ? 1u : 0u;
-    if (storage_.block_count() >= kStoreBlocks) {
-      // Written even without a covariance, so that the slot's extension is always its own save's.
-      const hal::StorageStatus st = save_extension(target, seq, s.calibration_cov);
-      if (st != hal::StorageStatus::kOk) return st;
-    } else if (s.calibration_cov.present != 0) {
-      return hal::StorageStatus::kTooLarge;
-    }
     std::uint8_t rec[kRecordSize];
     protocol::ByteWriter w(rec, sizeof rec);
     w.u16(kRecordFormat);
     w.u32(seq);
     const std::size_t n = protocol::write_settings(s, rec + w.size(), sizeof rec - w.size());
     if (!w.ok() || n + 6 != kRecordSize) return hal::StorageStatus::kTooLarge;
+    if (storage_.block_count() >= kStoreBlocks) {
+      // Written even without a covariance, and bound to this record's bytes, so that a slot's
+      // extension is always its own record's (a retried save reuses the sequence number).
+      const hal::StorageStatus st = save_extension(target, protocol::crc32c(rec, kRecordSize), s.calibration_cov);
+      if (st != hal::StorageStatus::kOk) return st;
+    } else if (s.calibration_cov.present != 0) {
+      return hal::StorageStatus::kTooLarge;
+    }
     const hal::StorageStatus st = storage_.write(target, std::span<const std::uint8_t>(rec, kRecordSize));
     if (st != hal::StorageStatus::kOk) return st;
     active_ = static_cast<int>(target);
@@ -126,12 +129,12 @@ class SettingsStore {
     return static_cast<std::int32_t>(a - b) > 0;
   }
 
-  hal::StorageStatus save_extension(std::uint32_t slot, std::uint32_t seq,
+  hal::StorageStatus save_extension(std::uint32_t slot, std::uint32_t record_crc,
                                     const protocol::CalibrationCovSettings& cov) {
     std::uint8_t ext[kExtensionSize];
     protocol::ByteWriter w(ext, sizeof ext);
     w.u16(kExtensionFormat);
-    w.u32(seq);
+    w.u32(record_crc);
     const std::size_t n = protocol::write_calibration_cov(cov, ext + w.size(), sizeof ext - w.size());
     if (!w.ok() || n + kRecordHeader != kExtensionSize) return hal::StorageStatus::kTooLarge;
     return storage_.write(slot + 2u, std::span<const std::uint8_t>(ext, kExtensionSize));
@@ -139,7 +142,7 @@ class SettingsStore {
 
   // The slot's covariance: false when its extension is there but damaged (the slot is then
   // corrupt); absent when blank, missing or left from another save.
-  bool read_extension(std::uint32_t slot, std::uint32_t seq, protocol::CalibrationCovSettings& out,
+  bool read_extension(std::uint32_t slot, std::uint32_t record_crc, protocol::CalibrationCovSettings& out,
                       hal::StorageStatus& status) {
     out = protocol::CalibrationCovSettings{};
     if (storage_.block_count() < kStoreBlocks) return true;
@@ -151,7 +154,7 @@ class SettingsStore {
     if (st != hal::StorageStatus::kOk || n != kExtensionSize) return false;
     protocol::ByteReader r(ext, kRecordHeader);
     const std::uint16_t format = r.u16();
-    if (r.u32() != seq) return true;  // an older save's
+    if (r.u32() != record_crc) return true;  // another record's
     return format == kExtensionFormat &&
            protocol::read_calibration_cov(ext + kRecordHeader, n - kRecordHeader, out);
   }
@@ -167,7 +170,7 @@ class SettingsStore {
     s.sequence = r.u32();
     if (s.sequence == 0) return s;
     s.valid = protocol::read_settings_layout(layout, rec + kRecordHeader, n - kRecordHeader, s.settings);
-    if (s.valid && !read_extension(block, s.sequence, s.settings.calibration_cov, s.status)) {
+    if (s.valid && !read_extension(block, protocol::crc32c(rec, n), s.settings.calibration_cov, s.status)) {
       s.valid = false;
       if (s.status == hal::StorageStatus::kOk) s.status = hal::StorageStatus::kCorrupt;
     }

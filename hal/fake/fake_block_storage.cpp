@@ -25,6 +25,7 @@ StorageStatus FakeBlockStorage::write(std::uint32_t block, std::span<const std::
   ++writes;
   if (block >= block_count_) return StorageStatus::kOutOfRange;
   if (failing_) return StorageStatus::kIoError;
+  if (fail_skip_ >= 0 && fail_skip_-- == 0) return StorageStatus::kIoError;
   std::vector<std::uint8_t> image(raw_block_size_);
   const StorageStatus st = encode_block(payload, image);
   if (st != StorageStatus::kOk) return st;

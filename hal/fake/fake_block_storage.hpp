@@ -31,6 +31,8 @@ class FakeBlockStorage {
     tear_skip_ = writes_first;
   }
   void set_failing(bool failing) { failing_ = failing; }
+  // The write after `writes_first` complete ones fails cleanly: kIoError, the medium untouched.
+  void fail_next_write(int writes_first = 0) { fail_skip_ = writes_first; }
   std::span<std::uint8_t> raw(std::uint32_t block);
 
   // Recording.
@@ -42,6 +44,7 @@ class FakeBlockStorage {
   std::vector<std::uint8_t> mem_;
   long tear_after_ = -1;
   int tear_skip_ = 0;
+  int fail_skip_ = -1;
   bool failing_ = false;
 };
 static_assert(BlockStorage<FakeBlockStorage>);

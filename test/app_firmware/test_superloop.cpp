@@ -242,3 +242,27 @@ TEST(Superloop, CovarianceUploadInTwoPartsIsReadBackAndSurvivesAReboot) {
   EXPECT_EQ(rebooted.settings().calibration_cov.factor[protocol::cov_factor_index(7, 7)], 1e-5f);
   EXPECT_EQ(rebooted.settings().calibration_cov.factor[protocol::cov_factor_index(2, 0)], -3e-6f);
 }
+
+// A frame refused on the wire (bad CRC) ends an upload in progress like a refused command: the
+// part 1 after it does not pair itself with the part 0 before it.
+TEST(Superloop, CorruptedFrameBetweenTheCovarianceParts) {
+  Bench b;
+  b.loop.start();
+  protocol::CalibrationCovSettings cov;
+  cov.present = 1;
+  cov.factor[0] = 1e-5f;
+  std::uint8_t p[protocol::kMaxPayload];
+  b.send(protocol::kCmdSetCalibrationCov, p, protocol::encode_set_calibration_cov(cov, 0, p, sizeof p));
+  b.send(protocol::kCmdSetCalibrationCov, p, protocol::encode_set_calibration_cov(cov, 0, p, sizeof p), 30);
+  b.send(protocol::kCmdSetCalibrationCov, p, protocol::encode_set_calibration_cov(cov, 1, p, sizeof p));
+  const auto msgs = b.run(40);
+  std::vector<std::uint8_t> reasons;
+  for (const Msg& m : msgs) {
+    protocol::NakMessage k;
+    if (m.id == protocol::kMsgNak && protocol::decode_nak(m.payload.data(), m.payload.size(), k)) reasons.push_back(k.reason);
+  }
+  const std::vector<std::uint8_t> want = {static_cast<std::uint8_t>(protocol::NakReason::kBadCrc),
+                                          static_cast<std::uint8_t>(protocol::NakReason::kInconsistent)};
+  EXPECT_EQ(reasons, want);
+  EXPECT_EQ(b.loop.settings().calibration_cov.present, 0);
+}

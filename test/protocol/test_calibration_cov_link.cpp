@@ -88,11 +88,16 @@ TEST(CalibrationCovLink, PartZeroStagesAndPartOneCompletes) {
   EXPECT_EQ(next.calibration_cov.present, 1);
   EXPECT_EQ(std::memcmp(next.calibration_cov.factor, c.factor, sizeof c.factor), 0);
   EXPECT_EQ(next.batch.frames_per_fix, current.batch.frames_per_fix);  // the rest is current's
-  // A repeated part 1 (its ACK lost) completes the same upload again.
+  // A repeated part 1 (its ACK lost) completes the same upload again; a different one does not
+  // pair itself with the finished upload's part 0.
   Settings again;
   o = apply_command(frame_of(kCmdSetCalibrationCov, p1), current, staging, again);
   EXPECT_EQ(o.reason, NakReason::kNone);
   EXPECT_EQ(std::memcmp(again.calibration_cov.factor, c.factor, sizeof c.factor), 0);
+  Bytes other = p1;
+  put_f32(other, 1 + 4 * 3, 1e-4f);
+  EXPECT_EQ(apply_command(frame_of(kCmdSetCalibrationCov, other), current, staging, again).reason,
+            NakReason::kInconsistent);
 }
 
 TEST(CalibrationCovLink, PartOneWithoutItsFirstPartIsInconsistent) {
@@ -106,6 +111,15 @@ TEST(CalibrationCovLink, PartOneWithoutItsFirstPartIsInconsistent) {
   ASSERT_EQ(apply_command(frame_of(kCmdSetCalibrationCov, part_payload(c, 0)), current, staging, next).reason,
             NakReason::kNone);
   EXPECT_TRUE(apply_command(frame_of(kCmdGetSettings, {}), current, staging, next).send_settings);
+  EXPECT_EQ(apply_command(frame_of(kCmdSetCalibrationCov, part_payload(c, 1)), current, staging, next).reason,
+            NakReason::kInconsistent);
+  // A refused part (here a part 0 cut short) discards the staged one: no factor of two uploads.
+  ASSERT_EQ(apply_command(frame_of(kCmdSetCalibrationCov, part_payload(c, 0)), current, staging, next).reason,
+            NakReason::kNone);
+  Bytes short0 = part_payload(c, 0);
+  short0.pop_back();
+  EXPECT_EQ(apply_command(frame_of(kCmdSetCalibrationCov, short0), current, staging, next).reason,
+            NakReason::kBadLength);
   EXPECT_EQ(apply_command(frame_of(kCmdSetCalibrationCov, part_payload(c, 1)), current, staging, next).reason,
             NakReason::kInconsistent);
   // The three-argument form has no upload in progress.

@@ -107,6 +107,25 @@ TEST(SettingsExtension, LeftoverExtensionOfAnotherSaveMeansNoCovariance) {
   EXPECT_EQ(got.calibration_cov.present, 0);  // save 1's covariance is not save 2's
 }
 
+// A save whose record lands but reports failure (the data written, the sync failed) is retried
+// with the same sequence number; the retry's extension must not pass for the landed record's.
+TEST(SettingsExtension, RetriedSaveNeverPairsARecordWithAnotherSavesCovariance) {
+  FakeBlockStorage flash = four_blocks();
+  SettingsStore store(flash);
+  protocol::Settings s;
+  store.load(s);
+  ASSERT_EQ(store.save(marked(1.0, true)), StorageStatus::kOk);  // slot 0
+  flash.tear_next_write(settings::kStoreRawBlockBytes, 1);        // save A's record lands, "fails"
+  ASSERT_NE(store.save(marked(2.0, false)), StorageStatus::kOk);
+  flash.fail_next_write(1);                                       // save B: extension, then a clean failure
+  ASSERT_NE(store.save(marked(3.0, true)), StorageStatus::kOk);
+  SettingsStore rebooted(flash);
+  protocol::Settings got;
+  rebooted.load(got);
+  ASSERT_EQ(got.calibration.dt_s, 2.0);        // save A's record, which landed
+  EXPECT_EQ(got.calibration_cov.present, 0);   // with its own (no) covariance, not save B's
+}
+
 TEST(SettingsExtension, DamagedExtensionMakesItsSlotCorrupt) {
   FakeBlockStorage flash = four_blocks();
   SettingsStore store(flash);

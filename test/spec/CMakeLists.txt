@@ -15,3 +15,11 @@ foreach(check IN ITEMS tilt_tests st16_tests)
   set_tests_properties(spec.${check} PROPERTIES LABELS slow TIMEOUT 600 RUN_SERIAL TRUE
     ENVIRONMENT "DSS=$<TARGET_FILE:dss>")
 endforeach()
+# The command link of the firmware's host build (SET_CALIBRATION_COV, GET_SETTINGS, settings_crc),
+# spoken over TCP with proto.py's frames.
+if(TARGET dss-firmware-host)
+  add_test(NAME spec.check_firmware_commands
+    COMMAND ${DSS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_firmware_commands.py)
+  set_tests_properties(spec.check_firmware_commands PROPERTIES LABELS slow TIMEOUT 300
+    ENVIRONMENT "DSS_FIRMWARE_HOST=$<TARGET_FILE:dss-firmware-host>")
+endif()
