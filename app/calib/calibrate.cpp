@@ -783,6 +783,21 @@ bool estimate_site(const Campaign& c, const CalibrationParams& params, CalSite& 
 
 namespace {
 
+// Parameters held with no prior enter calibration_cov with variance 0: a fix made with this
+// calibration then counts no error from them, which is right only if their values are known.
+void warn_held_without_prior(const FitState& st, const CalibrationOptions& o, CalibrationResult& r) {
+  std::string names;
+  for (int j = 0; j < kNumParams; ++j) {
+    const auto u = static_cast<std::size_t>(j);
+    if (st.fit[u] || o.held_prior_sigma[u] > 0.0) continue;
+    names += (names.empty() ? "" : ", ") + std::string(kParamNames[u]);
+  }
+  if (!names.empty() && r.calibration_cov_error.empty())
+    r.warnings.push_back("calibration_cov gives " + names + " variance 0 (held, no prior): fixes made with this "
+                         "calibration count no error from them (--dt-sigma-s, --dphi-sigma-arcsec give dt and "
+                         "dphi one)");
+}
+
 // Stage 4-6 on the settled fit: linearise, covariances, observability, warnings.
 void analyse(const Campaign& c, const CalibrationParams& start, const CalibrationOptions& o,
              const FitState& st, const FitProblem& fp, int n_skipped, CalibrationResult& r) {
@@ -801,6 +816,7 @@ void analyse(const Campaign& c, const CalibrationParams& start, const Calibratio
   if (!r.calibration_cov_error.empty())
     r.warnings.push_back("calibration_cov is not written (" + r.calibration_cov_error +
                          "): hold the parameters these data cannot determine (--omit)");
+  warn_held_without_prior(st, o, r);
   r.svd = observability(lin0.jw, cols);
   const std::vector<bool> unobs = flag_unobservable(lin0.jw, cols, st, o, r);
   flag_coupled(cols, unobs, o, r);

@@ -25,6 +25,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <random>
 #include <string>
@@ -76,7 +77,8 @@ struct HilOptions {
   bool quiet_status = false, json = false;
   std::string plot_path;
   // Scene.
-  double lat_deg = 0, lon_deg = 0, h_m = 0, heading_deg = NAN, beta_deg = 1.5, gamma_deg = -0.8;
+  double lat_deg = 0, lon_deg = 0, h_m = 0, beta_deg = 1.5, gamma_deg = -0.8;
+  double heading_deg = std::numeric_limits<double>::quiet_NaN();
   bool random_site = false;
   std::int64_t t0_utc_us = 0;
   int stars = 10;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <random>
 
 #include "calib/calibrate.hpp"
@@ -137,7 +138,7 @@ TEST(Calibrate, ErrorsAreValues) {
   none.fit = ParamMask{};
   EXPECT_FALSE(calibrate(c, CalibrationParams{}, none, r, err));
   CalibrationParams bad;
-  bad.x[kDt] = NAN;
+  bad.x[kDt] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_FALSE(calibrate(c, bad, CalibrationOptions{}, r, err));
   EXPECT_EQ(r.n_frames, -1);
 }
