@@ -87,13 +87,28 @@ class Receiver:
 
 
 MSG_FIX, MSG_STATUS, MSG_ACK, MSG_NAK, MSG_SETTINGS = 0x01, 0x02, 0x03, 0x04, 0x05
-CMD_SET_CALIBRATION, CMD_GET_SETTINGS = 0x13, 0x1E
+MSG_CALIBRATION_COV = 0x08
+CMD_SET_CALIBRATION, CMD_SET_CALIBRATION_COV, CMD_GET_SETTINGS = 0x13, 0x1D, 0x1E
+COV_PART_ENTRIES = (53, 52)  # the factor's 105 packed entries in SET_CALIBRATION_COV's two parts
 STATUS_SLOT_RECOVERED = 1 << 6
 
 
 def calibration_payload(dt_s: float) -> bytes:
     """SET_CALIBRATION: r_x(3) r_y(3) dt dphi S(2) K_S(2) K_Z(2) T_cal, f64 each."""
     return struct.pack("<15d", 0, 0, 0, 0, 0, 0, dt_s, 0, 1, 1, 0, 0, 0, 0, 20)
+
+
+def calibration_cov_payloads(entries):
+    """SET_CALIBRATION_COV parts 0 and 1: u8 part, then that part's entries (f32)."""
+    first = COV_PART_ENTRIES[0]
+    return (bytes([0]) + struct.pack(f"<{first}f", *entries[:first]),
+            bytes([1]) + struct.pack(f"<{COV_PART_ENTRIES[1]}f", *entries[first:]))
+
+
+def calibration_cov_part(payload: bytes):
+    """CALIBRATION_COV: (part, present, entries of that part)."""
+    part, present = payload[0], payload[1]
+    return part, present, list(struct.unpack_from(f"<{COV_PART_ENTRIES[part]}f", payload, 2))
 
 
 def settings_dt_s(payload: bytes) -> float:

@@ -4,7 +4,10 @@ calibration (two-slot store, flash programming slowed to 3 ms per 32 bytes so a 
 and QEMU is killed (SIGKILL) at a range of moments inside that write. After every reboot the
 firmware must come up with either the previous or the new calibration — never defaults, never
 anything else — and at least one of the cuts must have torn a slot (STATUS bit 6 at the next boot),
-so the test really cut inside writes.
+so the test really cut inside writes. Then the same for an upload of the calibration covariance
+(SET_CALIBRATION_COV, stored in the extension block beside the slot, written before the slot's
+record): after every cut the covariance read back is the previous or the new one, with the
+calibration it belongs to.
 
 usage: power_cut_test.py FIRMWARE_ELF [--cuts N]"""
 import argparse
@@ -66,6 +69,52 @@ class Board:
         self.srv.close()
 
 
+def read_back(b):
+    """GET_SETTINGS: (dt_s, the covariance's present flag, its first entry)."""
+    b.send(df.CMD_GET_SETTINGS)
+    dt = df.settings_dt_s(b.wait_for(df.MSG_SETTINGS))
+    parts = dict((p, (present, e)) for p, present, e in
+                 (df.calibration_cov_part(b.wait_for(df.MSG_CALIBRATION_COV)) for _ in range(2)))
+    assert set(parts) == {0, 1} and parts[0][0] == parts[1][0], f"covariance read-back parts {parts}"
+    return dt, parts[0][0], parts[0][1][0]
+
+
+def covariance_cuts(elf, storage, cuts, dt):
+    """Cuts during the covariance's store: its first entry marks the upload."""
+    current, torn = None, 0
+    for i in range(cuts):
+        new = struct.unpack("<f", struct.pack("<f", 1e-6 * (i + 1)))[0]  # as float32 carries it
+        b = Board(elf, storage)
+        if df.status_flags(b.wait_for(df.MSG_STATUS)) & df.STATUS_SLOT_RECOVERED:
+            torn += 1
+        got_dt, present, first = read_back(b)
+        assert got_dt == dt and (current is None and present == 0 or present == 1 and first == current), \
+            f"boot {i}: dt {got_dt}, covariance {present} {first}; expected dt {dt}, covariance {current}"
+        entries = [0.0] * 105
+        entries[0] = new
+        p0, p1 = df.calibration_cov_payloads(entries)
+        b.send(df.CMD_SET_CALIBRATION_COV, p0)
+        b.wait_for(df.MSG_ACK)
+        b.send(df.CMD_SET_CALIBRATION_COV, p1)
+        time.sleep(0.015 * i)  # cut at 0, 15, 30, ... ms into its two-block write
+        b.kill()
+        b = Board(elf, storage)
+        status = b.wait_for(df.MSG_STATUS)
+        got_dt, present, first = read_back(b)
+        b.kill()
+        assert got_dt == dt, f"covariance cut {i}: the calibration changed ({got_dt}, not {dt})"
+        assert (present == 1 and first == new) or \
+               (current is None and present == 0) or (present == 1 and first == current), \
+            f"covariance cut {i}: covariance {present} {first}, neither old {current} nor new {new}"
+        if df.status_flags(status) & df.STATUS_SLOT_RECOVERED:
+            torn += 1
+        survived = "new" if present == 1 and first == new else "old"
+        print(f"covariance cut {i} at {15 * i} ms: {survived} covariance survived, "
+              f"torn slot at boot: {bool(df.status_flags(status) & df.STATUS_SLOT_RECOVERED)}")
+        current = first if present == 1 else None
+    return torn
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("elf")
@@ -105,7 +154,17 @@ def main():
             current = dt
             b.kill()
         assert torn >= 1, "no cut landed inside a write: nothing was tested"
-        print(f"power cut test: {args.cuts} cuts, {torn} boots found a torn slot, nothing lost")
+        # The covariance on a storage of its own, so that only its cuts can tear a slot.
+        cov_storage = os.path.join(tmp, "settings-cov.bin")
+        b = Board(args.elf, cov_storage)
+        b.wait_for(df.MSG_STATUS)
+        b.send(df.CMD_SET_CALIBRATION, df.calibration_payload(2.0))
+        b.wait_for(df.MSG_ACK)
+        b.kill()
+        cov_torn = covariance_cuts(args.elf, cov_storage, args.cuts, 2.0)
+        assert cov_torn >= 1, "no covariance cut landed inside a write: nothing was tested"
+        print(f"power cut test: {args.cuts} cuts of a calibration and {args.cuts} of a covariance, "
+              f"{torn} and {cov_torn} boots found a torn slot, nothing lost")
 
 
 if __name__ == "__main__":
