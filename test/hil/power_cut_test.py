@@ -96,7 +96,7 @@ def covariance_cuts(elf, storage, cuts, dt):
         b.send(df.CMD_SET_CALIBRATION_COV, p0)
         b.wait_for(df.MSG_ACK)
         b.send(df.CMD_SET_CALIBRATION_COV, p1)
-        time.sleep(0.015 * i)  # cut at 0, 15, 30, ... ms into its two-block write
+        time.sleep(0.020 * i)  # cut at 0, 20, 40, ... ms into its two-block write (about 100 ms)
         b.kill()
         b = Board(elf, storage)
         status = b.wait_for(df.MSG_STATUS)
@@ -109,9 +109,48 @@ def covariance_cuts(elf, storage, cuts, dt):
         if df.status_flags(status) & df.STATUS_SLOT_RECOVERED:
             torn += 1
         survived = "new" if present == 1 and first == new else "old"
-        print(f"covariance cut {i} at {15 * i} ms: {survived} covariance survived, "
+        print(f"covariance cut {i} at {20 * i} ms: {survived} covariance survived, "
               f"torn slot at boot: {bool(df.status_flags(status) & df.STATUS_SLOT_RECOVERED)}")
         current = first if present == 1 else None
+    return torn
+
+
+def store_calibration(elf, storage, dt):
+    """A boot that stores a calibration (dt_s marks it) and powers off cleanly after the ACK."""
+    b = Board(elf, storage)
+    b.wait_for(df.MSG_STATUS)
+    b.send(df.CMD_SET_CALIBRATION, df.calibration_payload(dt))
+    b.wait_for(df.MSG_ACK)
+    b.kill()
+
+
+def calibration_cuts(elf, storage, cuts, current):
+    """Cuts during a calibration's store: returns the boots that found a torn slot."""
+    torn = 0
+    for i in range(cuts):
+        new = 10.0 + i
+        b = Board(elf, storage)
+        status = b.wait_for(df.MSG_STATUS)
+        if df.status_flags(status) & df.STATUS_SLOT_RECOVERED:
+            torn += 1
+        b.send(df.CMD_GET_SETTINGS)
+        dt = df.settings_dt_s(b.wait_for(df.MSG_SETTINGS))
+        assert dt == current, f"boot {i}: calibration dt_s = {dt}, expected {current}"
+        b.send(df.CMD_SET_CALIBRATION, df.calibration_payload(new))
+        time.sleep(0.007 * i)  # cut at 0, 7, 14, ... ms into the command and its write
+        b.kill()
+        # Find out what survived (the next iteration checks it again).
+        b = Board(elf, storage)
+        status = b.wait_for(df.MSG_STATUS)
+        b.send(df.CMD_GET_SETTINGS)
+        dt = df.settings_dt_s(b.wait_for(df.MSG_SETTINGS))
+        assert dt in (current, new), f"cut {i}: dt_s = {dt}, neither old {current} nor new {new}"
+        if df.status_flags(status) & df.STATUS_SLOT_RECOVERED:
+            torn += 1
+        print(f"cut {i} at {7 * i} ms: {'new' if dt == new else 'old'} calibration survived, "
+              f"torn slot at boot: {bool(df.status_flags(status) & df.STATUS_SLOT_RECOVERED)}")
+        current = dt
+        b.kill()
     return torn
 
 
@@ -121,46 +160,14 @@ def main():
     ap.add_argument("--cuts", type=int, default=10)
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
+        # First boot: blank storage; store a known calibration, then cut its successors' stores.
         storage = os.path.join(tmp, "settings.bin")
-        # First boot: blank storage; store a known calibration.
-        b = Board(args.elf, storage)
-        b.wait_for(df.MSG_STATUS)
-        b.send(df.CMD_SET_CALIBRATION, df.calibration_payload(1.0))
-        b.wait_for(df.MSG_ACK)
-        b.kill()
-        current, torn = 1.0, 0
-        for i in range(args.cuts):
-            new = 10.0 + i
-            b = Board(args.elf, storage)
-            status = b.wait_for(df.MSG_STATUS)
-            if df.status_flags(status) & df.STATUS_SLOT_RECOVERED:
-                torn += 1
-            b.send(df.CMD_GET_SETTINGS)
-            dt = df.settings_dt_s(b.wait_for(df.MSG_SETTINGS))
-            assert dt == current, f"boot {i}: calibration dt_s = {dt}, expected {current}"
-            b.send(df.CMD_SET_CALIBRATION, df.calibration_payload(new))
-            time.sleep(0.007 * i)  # cut at 0, 7, 14, ... ms into the command and its write
-            b.kill()
-            # Find out what survived (the next iteration checks it again).
-            b = Board(args.elf, storage)
-            status = b.wait_for(df.MSG_STATUS)
-            b.send(df.CMD_GET_SETTINGS)
-            dt = df.settings_dt_s(b.wait_for(df.MSG_SETTINGS))
-            assert dt in (current, new), f"cut {i}: dt_s = {dt}, neither old {current} nor new {new}"
-            if df.status_flags(status) & df.STATUS_SLOT_RECOVERED:
-                torn += 1
-            print(f"cut {i} at {7 * i} ms: {'new' if dt == new else 'old'} calibration survived, "
-                  f"torn slot at boot: {bool(df.status_flags(status) & df.STATUS_SLOT_RECOVERED)}")
-            current = dt
-            b.kill()
+        store_calibration(args.elf, storage, 1.0)
+        torn = calibration_cuts(args.elf, storage, args.cuts, 1.0)
         assert torn >= 1, "no cut landed inside a write: nothing was tested"
         # The covariance on a storage of its own, so that only its cuts can tear a slot.
         cov_storage = os.path.join(tmp, "settings-cov.bin")
-        b = Board(args.elf, cov_storage)
-        b.wait_for(df.MSG_STATUS)
-        b.send(df.CMD_SET_CALIBRATION, df.calibration_payload(2.0))
-        b.wait_for(df.MSG_ACK)
-        b.kill()
+        store_calibration(args.elf, cov_storage, 2.0)
         cov_torn = covariance_cuts(args.elf, cov_storage, args.cuts, 2.0)
         assert cov_torn >= 1, "no covariance cut landed inside a write: nothing was tested"
         print(f"power cut test: {args.cuts} cuts of a calibration and {args.cuts} of a covariance, "
