@@ -4,6 +4,7 @@
 // looked up by id on both sides) and the fast path pinned to the firmware's.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -78,6 +79,12 @@ std::vector<Frame> frames_with_faults(int n, std::uint64_t seed) {
   return out;
 }
 
+// A scratch file of this test alone: ctest runs the tests of this file side by side.
+std::string scratch(const std::string& suffix) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  return ::testing::TempDir() + "one_pipeline_" + info->name() + "_" + std::to_string(::getpid()) + suffix;
+}
+
 // A calibration covariance of a short campaign's size with correlations of both signs, as the
 // firmware's float factor.
 protocol::CalibrationCovSettings campaign_covariance() {
@@ -102,15 +109,14 @@ std::string config_with(const protocol::CalibrationCovSettings& c) {
     for (int j = 0; j < kCalibrationParams; ++j) row.push_back(p.p(i, j));
     matrix.push_back(row);
   }
-  const std::string path = ::testing::TempDir() + "one_pipeline_config.json";
+  const std::string path = scratch("_config.json");
   std::ofstream(path) << nlohmann::json{{"calibration_cov", {{"names", names}, {"matrix", matrix}}}}.dump();
   return path;
 }
 
 std::vector<nlohmann::json> run_dss_solve(const std::vector<std::string>& lines, int batch,
                                           const std::string& config = "") {
-  const std::string dir = ::testing::TempDir();
-  const std::string log = dir + "one_pipeline.jsonl", out = dir + "one_pipeline.out";
+  const std::string log = scratch(".jsonl"), out = scratch(".out");
   {
     std::ofstream f(log);
     for (const auto& l : lines) f << l << "\n";
@@ -122,8 +128,13 @@ std::vector<nlohmann::json> run_dss_solve(const std::vector<std::string>& lines,
   const int status = std::system(cmd.c_str());
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) <= 1) << cmd;
   std::vector<nlohmann::json> fixes;
-  std::ifstream in(out);
-  for (std::string l; std::getline(in, l);) fixes.push_back(nlohmann::json::parse(l));
+  {
+    std::ifstream in(out);
+    for (std::string l; std::getline(in, l);) fixes.push_back(nlohmann::json::parse(l));
+  }
+  std::remove(log.c_str());
+  std::remove(out.c_str());
+  if (!config.empty()) std::remove(config.c_str());
   return fixes;
 }
 
