@@ -12,20 +12,13 @@
 #include "protocol/calibration_cov_config.hpp"
 #include "protocol/calibration_cov_link.hpp"
 #include "protocol/crc32c.hpp"
+#include "frame_of.hpp"
 
 using namespace dss::protocol;
-using Bytes = std::vector<std::uint8_t>;
+using dss::protocol::test::Bytes;
+using dss::protocol::test::frame_of;
 
 namespace {
-
-Frame frame_of(std::uint8_t id, const Bytes& payload) {
-  Frame f;
-  f.message_id = id;
-  f.sequence = 7;
-  f.payload = payload.data();
-  f.payload_size = payload.size();
-  return f;
-}
 
 // A factor with every entry nonzero and in range: row i scaled by a tenth of its half-range.
 CalibrationCovSettings dense_factor() {

@@ -7,20 +7,13 @@
 
 #include "protocol/commands.hpp"
 #include "protocol/crc32c.hpp"
+#include "frame_of.hpp"
 
 using namespace dss::protocol;
-using Bytes = std::vector<std::uint8_t>;
+using dss::protocol::test::Bytes;
+using dss::protocol::test::frame_of;
 
 namespace {
-
-Frame frame_of(std::uint8_t id, const Bytes& payload) {
-  Frame f;
-  f.message_id = id;
-  f.sequence = 1;
-  f.payload = payload.data();
-  f.payload_size = payload.size();
-  return f;
-}
 
 template <class Group>
 Bytes payload_of(const Group& g) {
