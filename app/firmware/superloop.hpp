@@ -395,9 +395,6 @@ class Superloop {
     for (int part = 0; part < kCovParts; ++part)
       send_frame(kMsgCalibrationCov, p, encode_calibration_cov_part(settings_.calibration_cov, part, p, sizeof p));
   }
-  static constexpr std::size_t wire_size(std::size_t payload) {
-    return protocol::cobs_max_encoded_size(protocol::kHeaderSize + payload + protocol::kCrcSize) + 1;
-  }
 
   protocol::SensorState sensor_state(bool seen, std::uint64_t last_us, std::uint64_t silent_us,
                                      std::uint32_t bytes_now, std::uint32_t bytes_at_last,

@@ -17,8 +17,11 @@ inline constexpr std::size_t kCrcSize = 4;
 // Largest payload of any message the project defines (the settings read-back is the largest).
 inline constexpr std::size_t kMaxPayload = 400;
 inline constexpr std::size_t kMaxFrameSize = kHeaderSize + kMaxPayload + kCrcSize;
-// Bytes on the wire for the largest frame, delimiter included.
-inline constexpr std::size_t kMaxWireSize = cobs_max_encoded_size(kMaxFrameSize) + 1;
+// Most bytes on the wire for a frame of `payload` bytes, delimiter included.
+constexpr std::size_t wire_size(std::size_t payload) {
+  return cobs_max_encoded_size(kHeaderSize + payload + kCrcSize) + 1;
+}
+inline constexpr std::size_t kMaxWireSize = wire_size(kMaxPayload);
 
 // Encodes one frame (header, payload, CRC, COBS, delimiter) into `out`. Returns the number of
 // wire bytes, or 0 when the payload is too long or `out` too small.
