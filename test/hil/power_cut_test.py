@@ -1,13 +1,14 @@
 #!/usr/bin/python3
 """Power cut during a settings write, on the emulated board: the firmware in QEMU stores a new
-calibration (two-slot store, flash programming slowed to 3 ms per 32 bytes so a write lasts ~50 ms)
+calibration (two-slot store, flash programming slowed to 3 ms per 32 bytes so a store, extension and record, lasts ~100 ms)
 and QEMU is killed (SIGKILL) at a range of moments inside that write. After every reboot the
 firmware must come up with either the previous or the new calibration — never defaults, never
 anything else — and at least one of the cuts must have torn a slot (STATUS bit 6 at the next boot),
 so the test really cut inside writes. Then the same for an upload of the calibration covariance
 (SET_CALIBRATION_COV, stored in the extension block beside the slot, written before the slot's
 record): after every cut the covariance read back is the previous or the new one, with the
-calibration it belongs to.
+calibration it belongs to. Each cut is timed from the first change of the settings file, so the
+cuts land inside the store whatever the machine's load.
 
 usage: power_cut_test.py FIRMWARE_ELF [--cuts N]"""
 import argparse
@@ -69,6 +70,18 @@ class Board:
         self.srv.close()
 
 
+def cut_into_write(b, storage, delay_s):
+    """Kills the board `delay_s` after the settings file first changes: a cut at a chosen point
+    of the store however long the command took to arrive (the machine's load does not matter).
+    The store lasts about 100 ms (two 512-byte blocks at 3 ms per 32 bytes)."""
+    before = open(storage, "rb").read()
+    end = time.time() + 10.0
+    while time.time() < end and open(storage, "rb").read() == before:
+        time.sleep(0.0005)
+    time.sleep(delay_s)
+    b.kill()
+
+
 def read_back(b):
     """GET_SETTINGS: (dt_s, the covariance's present flag, its first entry)."""
     b.send(df.CMD_GET_SETTINGS)
@@ -96,8 +109,7 @@ def covariance_cuts(elf, storage, cuts, dt):
         b.send(df.CMD_SET_CALIBRATION_COV, p0)
         b.wait_for(df.MSG_ACK)
         b.send(df.CMD_SET_CALIBRATION_COV, p1)
-        time.sleep(0.020 * i)  # cut at 0, 20, 40, ... ms into its two-block write (about 100 ms)
-        b.kill()
+        cut_into_write(b, storage, 0.012 * i)  # 0, 12, ... 108 ms into its store
         b = Board(elf, storage)
         status = b.wait_for(df.MSG_STATUS)
         got_dt, present, first = read_back(b)
@@ -109,18 +121,21 @@ def covariance_cuts(elf, storage, cuts, dt):
         if df.status_flags(status) & df.STATUS_SLOT_RECOVERED:
             torn += 1
         survived = "new" if present == 1 and first == new else "old"
-        print(f"covariance cut {i} at {20 * i} ms: {survived} covariance survived, "
+        print(f"covariance cut {i} at {12 * i} ms into the store: {survived} covariance survived, "
               f"torn slot at boot: {bool(df.status_flags(status) & df.STATUS_SLOT_RECOVERED)}")
         current = first if present == 1 else None
     return torn
 
 
 def store_calibration(elf, storage, dt):
-    """A boot that stores a calibration (dt_s marks it) and powers off cleanly after the ACK."""
+    """A boot that stores a calibration (dt_s marks it) in both slots, so that every later store
+    overwrites a valid record and its extension (a cut anywhere in it then shows as a torn slot),
+    and powers off cleanly after the ACKs."""
     b = Board(elf, storage)
     b.wait_for(df.MSG_STATUS)
-    b.send(df.CMD_SET_CALIBRATION, df.calibration_payload(dt))
-    b.wait_for(df.MSG_ACK)
+    for _ in range(2):
+        b.send(df.CMD_SET_CALIBRATION, df.calibration_payload(dt))
+        b.wait_for(df.MSG_ACK)
     b.kill()
 
 
@@ -137,8 +152,7 @@ def calibration_cuts(elf, storage, cuts, current):
         dt = df.settings_dt_s(b.wait_for(df.MSG_SETTINGS))
         assert dt == current, f"boot {i}: calibration dt_s = {dt}, expected {current}"
         b.send(df.CMD_SET_CALIBRATION, df.calibration_payload(new))
-        time.sleep(0.007 * i)  # cut at 0, 7, 14, ... ms into the command and its write
-        b.kill()
+        cut_into_write(b, storage, 0.012 * i)  # 0, 12, ... 108 ms into its store
         # Find out what survived (the next iteration checks it again).
         b = Board(elf, storage)
         status = b.wait_for(df.MSG_STATUS)
@@ -147,7 +161,7 @@ def calibration_cuts(elf, storage, cuts, current):
         assert dt in (current, new), f"cut {i}: dt_s = {dt}, neither old {current} nor new {new}"
         if df.status_flags(status) & df.STATUS_SLOT_RECOVERED:
             torn += 1
-        print(f"cut {i} at {7 * i} ms: {'new' if dt == new else 'old'} calibration survived, "
+        print(f"cut {i} at {12 * i} ms into the store: {'new' if dt == new else 'old'} calibration survived, "
               f"torn slot at boot: {bool(df.status_flags(status) & df.STATUS_SLOT_RECOVERED)}")
         current = dt
         b.kill()
