@@ -29,7 +29,6 @@
 #include "hal/serial_port.hpp"
 #include "protocol/calibration_cov_link.hpp"
 #include "protocol/commands.hpp"
-#include "protocol/crc32c.hpp"
 #include "protocol/frame.hpp"
 #include "protocol/messages.hpp"
 #include "protocol/nmea.hpp"
